@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(spmscan VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Real-time scan controller with Lapshin hysteresis compensation for SPM/STM")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(SPMSCAN_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(SPMSCAN_TESTS "Build the GoogleTest suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SPMSCAN_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(cli)
+
+if(SPMSCAN_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

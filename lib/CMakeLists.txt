@@ -1,0 +1,16 @@
+# spmscan_model: the loop model of both papers — pure: no I/O, logging, threads or globals.
+add_library(spmscan_model STATIC
+  model/approximation.cpp
+  model/characteristic.cpp
+  model/composite.cpp
+  model/fourier.cpp
+  model/loop.cpp
+  model/loop_params.cpp
+  model/properties.cpp
+)
+target_include_directories(spmscan_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(spmscan_model PUBLIC cxx_std_20)
+
+# spmscan_schema: the loop parameter object as JSON (parsing, printing; no I/O).
+add_library(spmscan_schema STATIC schema/loop_json.cpp)
+target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohmann_json)

@@ -1,0 +1,2 @@
+// approximation.cpp: placeholder until implemented.
+#include "model/approximation.hpp"

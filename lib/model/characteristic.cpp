@@ -1,0 +1,2 @@
+// characteristic.cpp: placeholder until implemented.
+#include "model/characteristic.hpp"

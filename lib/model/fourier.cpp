@@ -1,0 +1,2 @@
+// fourier.cpp: placeholder until implemented.
+#include "model/fourier.hpp"

@@ -1,0 +1,2 @@
+// properties.cpp: placeholder until implemented.
+#include "model/properties.hpp"

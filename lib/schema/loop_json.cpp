@@ -1,0 +1,2 @@
+// loop_json.cpp: placeholder until implemented.
+#include "schema/loop_json.hpp"

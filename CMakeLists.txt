@@ -12,6 +12,7 @@ endif()
 
 option(SPMSCAN_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SPMSCAN_TESTS "Build the GoogleTest suite" ON)
+option(SPMSCAN_BENCH "Build the benchmarks (bench/run.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SPMSCAN_WERROR)
@@ -29,4 +30,8 @@ if(SPMSCAN_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(SPMSCAN_BENCH)
+  add_subdirectory(bench)
 endif()

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# run.sh: build the benchmarks in Release and print one JSON object per figure (medians of
+# repeats, each with the baseline measured in the same run). Timings are never asserted.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/bootstrap.sh >&2
+cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DSPMSCAN_TESTS=OFF -DSPMSCAN_BENCH=ON >/dev/null
+cmake --build build-bench -j"$(nproc)" --target bench_model >&2
+./build-bench/bench/bench_model --benchmark_min_time=0.05

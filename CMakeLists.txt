@@ -14,7 +14,8 @@ option(SPMSCAN_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SPMSCAN_TESTS "Build the GoogleTest suite" ON)
 option(SPMSCAN_BENCH "Build the benchmarks (bench/run.sh)" OFF)
 
-add_compile_options(-Wall -Wextra -Wpedantic)
+# No FMA contraction: block and single-sample paths must round identically on every target.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 if(SPMSCAN_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -13,7 +13,8 @@ constexpr int kBlock = 4096;  // samples per iteration: one block of a 100 kHz s
 
 std::vector<double> alphas() {
   std::vector<double> a(kBlock);
-  for (int i = 0; i < kBlock; ++i) a[i] = -3.0 + 6.0 * i / kBlock;
+  for (int i = 0; i < kBlock; ++i)
+    a[i] = -3.0 + 6.0 * i / kBlock;
   return a;
 }
 
@@ -26,7 +27,8 @@ void BM_SinCos(benchmark::State& state) {
   const auto a = alphas();
   std::vector<double> out(kBlock);
   for (auto _ : state) {
-    for (int i = 0; i < kBlock; ++i) out[i] = std::cos(a[i]) + std::sin(a[i]);
+    for (int i = 0; i < kBlock; ++i)
+      out[i] = std::cos(a[i]) + std::sin(a[i]);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["items"] = kBlock;
@@ -38,7 +40,8 @@ void BM_LoopAt(benchmark::State& state) {
   const auto loop = fig4a();
   std::vector<double> out(kBlock);
   for (auto _ : state) {
-    for (int i = 0; i < kBlock; ++i) out[i] = loop.eval(a[i]).x;
+    for (int i = 0; i < kBlock; ++i)
+      out[i] = loop.eval(a[i]).x;
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["items"] = kBlock;
@@ -50,7 +53,8 @@ void BM_LoopJet(benchmark::State& state) {
   const auto loop = fig4a();
   std::vector<double> out(kBlock);
   for (auto _ : state) {
-    for (int i = 0; i < kBlock; ++i) out[i] = loop.eval(spmscan::Jet::variable(a[i])).x.d;
+    for (int i = 0; i < kBlock; ++i)
+      out[i] = loop.eval(spmscan::Jet::variable(a[i])).x.d;
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["items"] = kBlock;

@@ -32,7 +32,8 @@ int run_and_report(int argc, char** argv, const std::vector<Figure>& figures, in
   args.push_back("--benchmark_repetitions=" + std::to_string(repeats));
   args.push_back("--benchmark_report_aggregates_only=true");
   std::vector<char*> cargs;
-  for (auto& a : args) cargs.push_back(a.data());
+  for (auto& a : args)
+    cargs.push_back(a.data());
   int n = static_cast<int>(cargs.size());
   benchmark::Initialize(&n, cargs.data());
   MedianReporter reporter;
@@ -48,10 +49,10 @@ int run_and_report(int argc, char** argv, const std::vector<Figure>& figures, in
       ++missing;
       continue;
     }
-    nlohmann::json j{{"name", f.name},         {"value", m->second},
-                     {"unit", f.unit},         {"baseline", b->second},
-                     {"baseline_name", f.baseline}, {"ratio", m->second / b->second},
-                     {"repeats", repeats},     {"statistic", "median"}};
+    nlohmann::json j{
+        {"name", f.name},        {"value", m->second},          {"unit", f.unit},
+        {"baseline", b->second}, {"baseline_name", f.baseline}, {"ratio", m->second / b->second},
+        {"repeats", repeats},    {"statistic", "median"}};
     std::cout << j.dump() << "\n";
   }
   return missing == 0 ? 0 : 1;

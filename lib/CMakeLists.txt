@@ -14,3 +14,14 @@ target_compile_features(spmscan_model PUBLIC cxx_std_20)
 # spmscan_schema: the loop parameter object as JSON (parsing, printing; no I/O).
 add_library(spmscan_schema STATIC schema/loop_json.cpp)
 target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohmann_json)
+
+# spmscan_hce: the hysteresis compensation element — inverse, minor-loop memory (pure, no
+# allocation per sample).
+# -fno-math-errno lets sqrt vectorize (nothing here reads errno).
+add_library(spmscan_hce STATIC
+  hce/axis.cpp
+  hce/inverse.cpp
+  hce/memory.cpp
+)
+target_link_libraries(spmscan_hce PUBLIC spmscan_model)
+target_compile_options(spmscan_hce PRIVATE -fno-math-errno)

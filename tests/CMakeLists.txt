@@ -6,6 +6,11 @@ add_executable(test_model ${SPMSCAN_MODEL_TESTS})
 target_link_libraries(test_model PRIVATE spmscan_model spmscan_schema GTest::gtest_main)
 gtest_discover_tests(test_model DISCOVERY_TIMEOUT 60)
 
+file(GLOB SPMSCAN_HCE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hce/*.cpp)
+add_executable(test_hce ${SPMSCAN_HCE_TESTS})
+target_link_libraries(test_hce PRIVATE spmscan_hce GTest::gtest_main)
+gtest_discover_tests(test_hce DISCOVERY_TIMEOUT 60)
+
 file(GLOB SPMSCAN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(SPMSCAN_CLI_TESTS)
   add_executable(test_cli ${SPMSCAN_CLI_TESTS})

@@ -20,7 +20,7 @@ class Loop final : public Curve {
   /// Validates p and precomputes the corrected parameters; the error names the bad field.
   static Result<Loop> make(const LoopParams& p);
 
-  const LoopParams& params() const { return p_; }       ///< the parameters as given
+  const LoopParams& params() const { return p_; }                  ///< the parameters as given
   CorrectedParams corrected() const { return {a_hat_, bx_hat_}; }  ///< â, b̂x (2020:23)
 
   /// x(α), y(α) for T = double or T = Jet.
@@ -39,6 +39,11 @@ class Loop final : public Curve {
     }
     return {x + p_.x0, y + p_.y0};
   }
+
+  /// Coefficient t of the tilt kernel σ − σⁿ in x (2020:14, 29, 30); 0 without tilt.
+  double tilt_x() const { return tilt_x_; }
+  /// Coefficient of the tilt kernel σ − σⁿ in y (2020:14, 30); 0 without rotation or curvature.
+  double tilt_y() const { return tilt_y_; }
 
   /// True when y(α) = by·sin(α + Δα3) + y0 exactly: the closed-form inverse applies.
   bool harmonic_y() const { return tilt_y_ == 0.0 && p_.y_power == 1 && !p_.y_abs; }

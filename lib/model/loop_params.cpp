@@ -29,9 +29,12 @@ constexpr double kMaxTiltRad = std::numbers::pi / 2 - 1e-6;
 
 const char* loop_type_name(LoopType t) {
   switch (t) {
-    case LoopType::kLeaf: return "leaf";
-    case LoopType::kCrescent: return "crescent";
-    case LoopType::kClassical: return "classical";
+    case LoopType::kLeaf:
+      return "leaf";
+    case LoopType::kCrescent:
+      return "crescent";
+    case LoopType::kClassical:
+      return "classical";
   }
   return "?";
 }
@@ -94,7 +97,8 @@ Result<LoopParams> validate(const LoopParams& p) {
     if (!(std::abs(f.v) <= kMaxTiltRad)) return bad(f.name, f.v, "|angle| < π/2 rad");
   }
   if (p.rotation_theta_rad != 0.0 && (p.skew_theta_rad != 0.0 || p.skew_kappa_rad != 0.0)) {
-    return bad("rotation_theta_rad", p.rotation_theta_rad, "0 when skew_theta_rad or skew_kappa_rad is set",
+    return bad("rotation_theta_rad", p.rotation_theta_rad,
+               "0 when skew_theta_rad or skew_kappa_rad is set",
                "tilt by rotation (2020:14) and by skew (2020:29-30) are alternatives");
   }
   auto c = corrected_params(p);

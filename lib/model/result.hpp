@@ -27,16 +27,25 @@ struct ParamError {
 template <class T>
 class Result {
  public:
-  Result(T value) : v_(std::move(value)) {}             // NOLINT: implicit by design
-  Result(ParamError error) : v_(std::move(error)) {}    // NOLINT: implicit by design
+  Result(T value) : v_(std::move(value)) {}           // NOLINT: implicit by design
+  Result(ParamError error) : v_(std::move(error)) {}  // NOLINT: implicit by design
 
-  bool ok() const { return v_.index() == 0; }             ///< true when a value is held
-  explicit operator bool() const { return ok(); }         ///< same as ok()
-  const T& value() const { assert(ok()); return std::get<0>(v_); }  ///< the value (ok() only)
-  T& value() { assert(ok()); return std::get<0>(v_); }              ///< the value (ok() only)
-  const ParamError& error() const { assert(!ok()); return std::get<1>(v_); }  ///< the error
-  const T* operator->() const { return &value(); }        ///< member access to the value
-  const T& operator*() const { return value(); }          ///< the value
+  bool ok() const { return v_.index() == 0; }      ///< true when a value is held
+  explicit operator bool() const { return ok(); }  ///< same as ok()
+  const T& value() const {
+    assert(ok());
+    return std::get<0>(v_);
+  }  ///< the value (ok() only)
+  T& value() {
+    assert(ok());
+    return std::get<0>(v_);
+  }  ///< the value (ok() only)
+  const ParamError& error() const {
+    assert(!ok());
+    return std::get<1>(v_);
+  }                                                 ///< the error
+  const T* operator->() const { return &value(); }  ///< member access to the value
+  const T& operator*() const { return value(); }    ///< the value
 
  private:
   std::variant<T, ParamError> v_;

@@ -39,7 +39,9 @@ struct RandomLoops {
   }
 };
 
-TEST(LoopParams, DefaultsAreValid) { EXPECT_TRUE(validate(LoopParams{}).ok()); }
+TEST(LoopParams, DefaultsAreValid) {
+  EXPECT_TRUE(validate(LoopParams{}).ok());
+}
 
 TEST(LoopParams, RejectsEachInvalidFieldByName) {
   struct Case {
@@ -57,8 +59,16 @@ TEST(LoopParams, RejectsEachInvalidFieldByName) {
       {"dalpha2_rad", [](LoopParams& p) { p.dalpha2_rad = NAN; }},
       {"skew_theta_rad", [](LoopParams& p) { p.skew_theta_rad = kPi / 2; }},
       {"y_power", [](LoopParams& p) { p.y_power = 0; }},
-      {"y_power", [](LoopParams& p) { p.y_abs = true; p.y_power = 2; }},
-      {"rotation_theta_rad", [](LoopParams& p) { p.rotation_theta_rad = 0.1; p.skew_theta_rad = 0.1; }},
+      {"y_power",
+       [](LoopParams& p) {
+         p.y_abs = true;
+         p.y_power = 2;
+       }},
+      {"rotation_theta_rad",
+       [](LoopParams& p) {
+         p.rotation_theta_rad = 0.1;
+         p.skew_theta_rad = 0.1;
+       }},
   };
   for (const auto& c : cases) {
     LoopParams p;
@@ -99,8 +109,8 @@ TEST(Loop, CorrectedParamsKeepSplitAndSaturationPoints) {
   for (int i = 0; i < 500; ++i) {
     const LoopParams p = gen.next();
     const Loop l = make(p);
-    const auto split = l.at(-p.dalpha3_rad);            // y = 0 on the ascending branch
-    const auto sat = l.at(kPi / 2 - p.dalpha3_rad);     // y = by
+    const auto split = l.at(-p.dalpha3_rad);         // y = 0 on the ascending branch
+    const auto sat = l.at(kPi / 2 - p.dalpha3_rad);  // y = by
     EXPECT_NEAR(split.y, 0.0, 1e-12);
     EXPECT_NEAR(split.x, p.a, 1e-10 * (1 + p.bx)) << i;
     EXPECT_NEAR(sat.y, p.by, 1e-12);
@@ -118,8 +128,8 @@ TEST(Loop, SpecialCasesOfCorrectedParams) {
   p.dalpha1_rad = 0.0;
   p.dalpha2_rad = 0.3;
   c = corrected_params(p).value();
-  EXPECT_NEAR(c.a_hat, p.a - p.bx * std::pow(std::tan(0.3), 3), 1e-14);   // (2020:19)
-  EXPECT_NEAR(c.bx_hat, p.bx / std::pow(std::cos(0.3), 3), 1e-14);        // (2020:19)
+  EXPECT_NEAR(c.a_hat, p.a - p.bx * std::pow(std::tan(0.3), 3), 1e-14);  // (2020:19)
+  EXPECT_NEAR(c.bx_hat, p.bx / std::pow(std::cos(0.3), 3), 1e-14);       // (2020:19)
 
   auto eq21 = [](const LoopParams& q) {
     const double s = std::sin(q.dalpha3_rad), co = std::cos(q.dalpha3_rad);
@@ -138,7 +148,8 @@ TEST(Loop, SpecialCasesOfCorrectedParams) {
   LoopParams q{.a = 0.2, .bx = 0.6, .by = 0.8, .m = 3, .n = 2, .dalpha3_rad = 0.3};
   const auto c21 = eq21(q);
   const double d = -q.dalpha3_rad;
-  const double split21 = c21.a_hat * std::pow(std::cos(d), 3) + c21.bx_hat * std::pow(std::sin(d), 2);
+  const double split21 =
+      c21.a_hat * std::pow(std::cos(d), 3) + c21.bx_hat * std::pow(std::sin(d), 2);
   EXPECT_NEAR(split21, 0.313, 5e-4);
   EXPECT_NEAR(make(q).at(-q.dalpha3_rad).x, 0.2, 1e-14);
 }
@@ -165,7 +176,8 @@ TEST(Loop, LeafWithMEqualOneIgnoresDalpha1And2) {
   p.dalpha1_rad = 0.3;
   p.dalpha2_rad = -0.2;
   const Loop l = make(p);
-  for (double al = 0.0; al < 6.3; al += 0.1) EXPECT_NEAR(l.at(al).x, ref.at(al).x, 1e-14);
+  for (double al = 0.0; al < 6.3; al += 0.1)
+    EXPECT_NEAR(l.at(al).x, ref.at(al).x, 1e-14);
 }
 
 // For odd n the loop is odd: (x, y)(α + π) = −(x, y)(α) (1995:15–16). Crescent loops are not.
@@ -192,11 +204,22 @@ TEST(Loop, JetDerivativesMatchFiniteDifferences) {
   for (int i = 0; i < 400; ++i) {
     LoopParams p = gen.next();
     switch (i % 5) {
-      case 1: p.rotation_theta_rad = 0.3; break;
-      case 2: p.skew_theta_rad = -0.25; p.skew_kappa_rad = 0.2; break;
-      case 3: p.y_power = 2; break;
-      case 4: p.x0 = 0.1; p.y0 = -0.2; break;
-      default: break;
+      case 1:
+        p.rotation_theta_rad = 0.3;
+        break;
+      case 2:
+        p.skew_theta_rad = -0.25;
+        p.skew_kappa_rad = 0.2;
+        break;
+      case 3:
+        p.y_power = 2;
+        break;
+      case 4:
+        p.x0 = 0.1;
+        p.y0 = -0.2;
+        break;
+      default:
+        break;
     }
     const Loop l = make(p);
     for (double al = 0.05; al < 6.2; al += 0.77) {
@@ -217,7 +240,10 @@ TEST(Loop, TiltsKeepSplitAndSaturationPoints) {
     LoopParams p{.a = 0.2, .bx = 0.6, .by = 0.8, .m = 3, .n = 3};
     if (form == 0) p.rotation_theta_rad = 0.26;
     if (form == 1) p.skew_theta_rad = 0.26;
-    if (form == 2) { p.skew_theta_rad = 0.26; p.skew_kappa_rad = 0.3; }
+    if (form == 2) {
+      p.skew_theta_rad = 0.26;
+      p.skew_kappa_rad = 0.3;
+    }
     const Loop l = make(p);
     EXPECT_NEAR(l.at(0.0).x, 0.2, 1e-14);
     EXPECT_NEAR(l.at(0.0).y, 0.0, 1e-14);

@@ -1,0 +1,67 @@
+// axis.hpp: the HCE of one scanner axis — closed-form inverse plus minor-loop memory.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "hce/inverse.hpp"
+#include "hce/memory.hpp"
+
+namespace spmscan {
+
+/// What one block of compensation met.
+struct HceBlockReport {
+  std::uint32_t clamped_low = 0;   ///< samples below the compensable range (driven to saturation)
+  std::uint32_t clamped_high = 0;  ///< samples above it
+  std::uint32_t reversals = 0;     ///< turning points met (branch changes of the memory)
+};
+
+/// Desired displacement → drive voltage for one axis, following the motion's history: each
+/// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at
+/// a saturation point (compulsory correction, 1995 end of §III) — call reset() after driving
+/// the scanner there. Per-sample work has no allocation, no trigonometric call and no branch on
+/// data except at reversals.
+class HceAxis {
+ public:
+  /// The HCE of a loop; fails for loops it cannot invert in closed form (y not harmonic) and for
+  /// Crescent loops (even n), whose branches are not one-to-one in x.
+  static Result<HceAxis> make(const Loop& loop);
+
+  /// Re-initializes the memory at the saturation point `at` (−1 lower, +1 upper).
+  void reset(double at);
+
+  /// Drive for one target displacement; the status says whether it was clamped.
+  double drive(double y, HceStatus* status = nullptr);
+
+  /// Drives for a block of targets: x[i] equals what drive(y[i]) would give, bit for bit.
+  HceBlockReport drive_block(std::span<const double> y, std::span<double> x);
+
+  const TurningPointMemory& memory() const { return memory_; }    ///< the minor-loop history
+  const HceInverse& inverse() const { return inverse_; }          ///< the major-loop inverse
+  double y_min() const { return inverse_.y0() - inverse_.by(); }  ///< lowest compensable target
+  double y_max() const { return inverse_.y0() + inverse_.by(); }  ///< highest compensable target
+  /// Lowest and highest drive the limit cycle needs — beyond ±bx for m = 1 near saturation.
+  double drive_min() const { return drive_min_; }
+  double drive_max() const { return drive_max_; }  ///< see drive_min()
+
+ private:
+  HceAxis(const HceInverse& inv, TurningPointMemory mem);
+  // Affine map of the current branch onto the major one: s = s_off + s_gain·y and
+  // x = x_off + kx·X(s), refreshed whenever the memory's branch changes.
+  struct Map {
+    double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0;
+  };
+  void refresh_map();
+  const Map& step(double y, double* s_out);
+
+  HceInverse inverse_;
+  TurningPointMemory memory_;
+  Map map_{};
+  std::uint64_t map_version_ = ~0ull;
+  double x_unit_lo_ = 0, x_unit_hi_ = 0;  // X(−1), X(+1): unit drives at the saturation points
+  double s_prev_ = -1.0;
+  Map map_prev_{};
+  double drive_min_ = 0, drive_max_ = 0;
+};
+
+}  // namespace spmscan

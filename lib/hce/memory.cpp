@@ -1,0 +1,45 @@
+// memory.cpp: push, wipe-out and the branch between the last two turning points.
+#include "hce/memory.hpp"
+
+#include <cmath>
+
+namespace spmscan {
+
+void TurningPointMemory::reset(double at) {
+  depth_ = 0;
+  branch_.dir = at > 0.0 ? -1.0 : 1.0;
+  y_prev_ = at > 0.0 ? upper_.y : lower_.y;
+  rebuild_branch();
+}
+
+void TurningPointMemory::reverse(TurningPoint at) {
+  // Rule 4: reversing exactly at the last turning point closes nothing and opens nothing.
+  const double eps = 1e-12 * (upper_.y - lower_.y);
+  if (depth_ > 0 && std::abs(at.y - stack_[static_cast<std::size_t>(depth_ - 1)].y) <= eps) {
+    --depth_;
+  } else {
+    if (depth_ == kMaxTurningPoints) {  // forget the innermost loop, keep the outer history
+      depth_ -= 2;
+      ++forgotten_;
+    }
+    stack_[static_cast<std::size_t>(depth_++)] = at;
+  }
+  branch_.dir = -branch_.dir;
+  rebuild_branch();
+}
+
+void TurningPointMemory::wipe_out() {
+  depth_ -= depth_ >= 2 ? 2 : 1;  // rule 3
+  rebuild_branch();
+}
+
+void TurningPointMemory::rebuild_branch() {
+  const TurningPoint& sat_ahead = branch_.dir > 0.0 ? upper_ : lower_;
+  const TurningPoint& sat_behind = branch_.dir > 0.0 ? lower_ : upper_;
+  branch_.from = depth_ > 0 ? stack_[static_cast<std::size_t>(depth_ - 1)] : sat_behind;
+  branch_.to = depth_ > 1 ? stack_[static_cast<std::size_t>(depth_ - 2)] : sat_ahead;
+  branch_.major = depth_ == 0;
+  ++version_;
+}
+
+}  // namespace spmscan

@@ -25,3 +25,18 @@ add_library(spmscan_hce STATIC
 )
 target_link_libraries(spmscan_hce PUBLIC spmscan_model)
 target_compile_options(spmscan_hce PRIVATE -fno-math-errno)
+
+# spmscan_sim: the simulated piezo — a physically different model from the compensator.
+file(GLOB SPMSCAN_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+add_library(spmscan_sim STATIC ${SPMSCAN_SIM_SOURCES})
+target_link_libraries(spmscan_sim PUBLIC spmscan_model)
+
+# spmscan_fit: identification of loop parameters from measured points (Eigen least squares).
+file(GLOB SPMSCAN_FIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
+add_library(spmscan_fit STATIC ${SPMSCAN_FIT_SOURCES})
+target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_model Eigen3::Eigen)
+
+# spmscan_scan: scan trajectories, the window transform and drift (pure).
+file(GLOB SPMSCAN_SCAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scan/*.cpp)
+add_library(spmscan_scan STATIC ${SPMSCAN_SCAN_SOURCES})
+target_link_libraries(spmscan_scan PUBLIC spmscan_model)

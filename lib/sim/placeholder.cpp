@@ -1,0 +1,2 @@
+// placeholder.cpp: keeps the library non-empty until its first module lands.
+namespace spmscan {}

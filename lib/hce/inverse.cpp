@@ -1,4 +1,4 @@
-// inverse.cpp: coefficients and the vectorizable block form of the closed-form HCE.
+// inverse.cpp: coefficients, the root solve of the slow path, and the vectorizable block form.
 #include "hce/inverse.hpp"
 
 #include <algorithm>
@@ -8,20 +8,34 @@ namespace spmscan {
 
 Result<HceInverse> HceInverse::make(const Loop& loop) {
   const LoopParams& p = loop.params();
-  if (!loop.harmonic_y()) {
-    const char* field = p.rotation_theta_rad != 0.0 ? "rotation_theta_rad"
-                        : p.skew_kappa_rad != 0.0   ? "skew_kappa_rad"
-                        : p.y_abs                   ? "y_abs"
-                                                    : "y_power";
-    const double v = p.rotation_theta_rad != 0.0 ? p.rotation_theta_rad
-                     : p.skew_kappa_rad != 0.0   ? p.skew_kappa_rad
-                     : p.y_abs                   ? 1.0
-                                                 : p.y_power;
-    return ParamError{field, std::to_string(v),
-                      "0 (1 for y_power, false for y_abs) for the closed-form HCE",
-                      "y(α) is not by·sin(α + Δα3): use the root-solving inverse"};
+  if (p.y_abs) {
+    return ParamError{"y_abs", "true", "false for the HCE",
+                      "a Bat loop |y| reaches each displacement twice per branch: no inverse"};
+  }
+  if (p.y_power % 2 == 0) {
+    return ParamError{"y_power", std::to_string(p.y_power), "an odd y_power for the HCE",
+                      "a Bat loop y = by·sin^k, k even, is not one-to-one: no inverse"};
   }
   HceInverse h;
+  h.slow_ = !loop.harmonic_y();
+  h.tau_y_ = loop.tilt_y() / p.by;
+  h.k_ = p.y_power;
+  if (h.slow_) {
+    // u(σ) must rise strictly inside (−1, 1) and end at ±1 (odd n) for σ to be unique.
+    bool rising = p.n % 2 == 1;
+    for (int i = 1; i < 2000 && rising; ++i) {
+      const double sg = -1.0 + 2.0 * i / 2000;
+      const double du = h.k_ * ipow(sg, h.k_ - 1) + h.tau_y_ * (1.0 - p.n * ipow(sg, p.n - 1));
+      rising = du > 0.0 || (sg == 0.0 && h.k_ > 1);
+    }
+    if (!rising) {
+      const bool rot = p.rotation_theta_rad != 0.0;
+      return ParamError{rot ? "rotation_theta_rad" : "skew_kappa_rad",
+                        std::to_string(rot ? p.rotation_theta_rad : p.skew_kappa_rad),
+                        "a tilt that keeps y rising along each branch (and an odd n)",
+                        "y folds over along a branch: a displacement has two drives"};
+    }
+  }
   h.a_hat_ = loop.corrected().a_hat;
   h.bx_hat_ = loop.corrected().bx_hat;
   h.tilt_ = loop.tilt_x();
@@ -38,6 +52,27 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
   return h;
 }
 
+double HceInverse::solve_sigma(double s) const {
+  // Newton on u(σ) − s with the bracket [lo, hi] as a safeguard: u rises strictly (checked at
+  // make()), so the root is unique and bisection takes over whenever Newton leaves the bracket.
+  double lo = -1.0, hi = 1.0, sg = s;
+  for (int it = 0; it < 60; ++it) {
+    const double pk = ipow(sg, k_ - 1), pn = ipow(sg, n_ - 1);
+    const double f = pk * sg + tau_y_ * (sg - pn * sg) - s;
+    if (f == 0.0) break;
+    (f > 0.0 ? hi : lo) = sg;
+    const double df = k_ * pk + tau_y_ * (1.0 - n_ * pn);
+    double next = sg - f / df;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - sg) <= 1e-16) {
+      sg = next;
+      break;
+    }
+    sg = next;
+  }
+  return sg;
+}
+
 void HceInverse::drive_unit_block(std::span<const double> s, std::span<const double> dir,
                                   std::span<double> x) const {
   // Passes over chunks that fit in L1: each inner loop is a plain array loop the compiler
@@ -49,11 +84,17 @@ void HceInverse::drive_unit_block(std::span<const double> s, std::span<const dou
     const std::size_t len = std::min(kChunk, total - base);
     const double* si = s.data() + base;
     const double* di = dir.data() + base;
+    if (slow_) {  // root solve per sample: scalar, identical to sigma_of()
+      for (std::size_t i = 0; i < len; ++i)
+        sv[i] = sigma_of(si[i]);
+    } else {  // the clamp alone: a loop the compiler vectorizes
+      for (std::size_t i = 0; i < len; ++i)
+        sv[i] = si[i] < -1.0 ? -1.0 : (si[i] > 1.0 ? 1.0 : si[i]);
+    }
     for (std::size_t i = 0; i < len; ++i) {
-      const double ss = si[i] < -1.0 ? -1.0 : (si[i] > 1.0 ? 1.0 : si[i]);
+      const double ss = sv[i];
       const double r = 1.0 - ss * ss;
       const double c = di[i] * std::sqrt(r > 0.0 ? r : 0.0);
-      sv[i] = ss;
       c1[i] = c * cos13_ - ss * sin13_;
       s2[i] = ss * cos23_ + c * sin23_;
       p1[i] = 1.0;

@@ -16,19 +16,33 @@ enum class HceStatus : std::uint8_t {
   kClampedHigh = 2,  ///< above +by: the drive of the upper saturation point was returned
 };
 
-/// The inverse of a loop whose y is by·sin(α + Δα3) + y0 (phase shifts, phase-shift tilt,
-/// skew (2020:29), shift): x = â·C1^m + b̂x·S2^n + t·(s − sⁿ) + x0 with s = (y − y0)/by,
-/// c = ±√(1 − s²) by branch, C1 = c·cos(Δα1−Δα3) − s·sin(Δα1−Δα3),
-/// S2 = s·cos(Δα2−Δα3) + c·sin(Δα2−Δα3) (model-notes §3): one square root, no trigonometric call.
+/// The inverse of a loop: displacement y and direction → drive x. With σ = sin(α + Δα3),
+/// c = ±√(1 − σ²) by branch, C1 = c·cos(Δα1−Δα3) − σ·sin(Δα1−Δα3) and
+/// S2 = σ·cos(Δα2−Δα3) + c·sin(Δα2−Δα3), x = â·C1^m + b̂x·S2^n + t·(σ − σⁿ) + x0 (model-notes §3).
+/// Fast path — every loop whose y is by·σ + y0 (phase shifts, phase-shift tilt (2020:17), skew
+/// (2020:29), shift): σ = (y − y0)/by, one square root and no trigonometric call per sample.
+/// Slow path — tilt by rotation (2020:14), skew with curvature (2020:30) and Astro loops (2020:26,
+/// odd k), whose y is a polynomial u(σ) = σ^k + τ·(σ − σⁿ) in σ: σ is found by a safeguarded
+/// Newton iteration on [−1, 1] (about 5 iterations), still without a trigonometric call.
 class HceInverse {
  public:
-  /// Precomputes the coefficients; fails (naming the field) for a loop whose y is not harmonic.
+  /// Precomputes the coefficients; fails, naming the field and saying why, for loops whose y is
+  /// not one-to-one in σ (Bat loops, |y|, a tilt strong enough to fold y over).
   static Result<HceInverse> make(const Loop& loop);
+
+  /// True for the fast path (y harmonic), false when σ is root-solved.
+  bool closed_form() const { return !slow_; }
+
+  /// σ for the normalized output s = (y − y0)/by ∈ [−1, 1] (s itself on the fast path).
+  double sigma_of(double s) const {
+    s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
+    return slow_ ? solve_sigma(s) : s;
+  }
 
   /// Drive for the normalized target s ∈ [−1, 1] on the branch of direction dir (+1 ascending,
   /// −1 descending), without the shift x0. s outside [−1, 1] is clamped.
   double drive_unit(double s, double dir) const {
-    s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
+    s = sigma_of(s);
     const double r = 1.0 - s * s;
     const double c = dir * std::sqrt(r > 0.0 ? r : 0.0);
     const double c1 = c * cos13_ - s * sin13_;
@@ -67,6 +81,10 @@ class HceInverse {
 
  private:
   HceInverse() = default;
+  double solve_sigma(double s) const;
+  bool slow_ = false;
+  double tau_y_ = 0;  // tilt of y over by: u(σ) = σ^k + τ·(σ − σⁿ)
+  int k_ = 1;         // y_power
   double a_hat_ = 0, bx_hat_ = 0, tilt_ = 0;
   double cos13_ = 1, sin13_ = 0, cos23_ = 1, sin23_ = 0;
   double inv_by_ = 1, x0_ = 0, y0_ = 0;

@@ -71,12 +71,50 @@ TEST(HceInverse, ClampsBeyondSaturationWithoutNaN) {
   EXPECT_TRUE(std::isfinite(inv.drive(INFINITY, 1.0)));
 }
 
-TEST(HceInverse, RefusesLoopsWithNonHarmonicY) {
-  for (auto p : {LoopParams{.rotation_theta_rad = 0.2}, LoopParams{.skew_kappa_rad = 0.1},
-                 LoopParams{.y_power = 3}, LoopParams{.y_abs = true}}) {
+// The slow path: rotation (2020:14), curvature (2020:30) and Astro loops, σ root-solved.
+TEST(HceInverse, SlowPathInvertsRotationCurvatureAndAstro) {
+  std::mt19937 rng(2020);
+  for (int t = 0; t < 300; ++t) {
+    LoopParams p = random_params(rng, true);
+    p.skew_theta_rad = 0.0;
+    if (t % 3 == 0) p.rotation_theta_rad = 0.3 * (static_cast<double>(rng() % 1000) / 1000 - 0.5);
+    if (t % 3 == 1) p.skew_kappa_rad = 0.3 * (static_cast<double>(rng() % 1000) / 1000 - 0.5);
+    if (t % 3 == 2) p.y_power = 3;
+    const Loop loop = Loop::make(p).value();
+    auto inv = HceInverse::make(loop);
+    if (!inv.ok()) {  // refused only where y really folds over
+      EXPECT_NE(inv.error().reason.find("folds"), std::string::npos)
+          << inv.error().message() << " m=" << p.m << " n=" << p.n;
+      continue;
+    }
+    EXPECT_FALSE(inv->closed_form());
+    const double range = 2.0 * p.bx;
+    for (int i = 1; i < 100; ++i) {
+      const double psi = -kPi / 2 + kPi * i / 100;
+      const auto up = loop.at(psi - p.dalpha3_rad);
+      const auto down = loop.at(kPi - psi - p.dalpha3_rad);
+      EXPECT_NEAR(inv->drive(up.y, 1.0), up.x, 1e-8 * range) << t << " " << i;
+      EXPECT_NEAR(inv->drive(down.y, -1.0), down.x, 1e-8 * range) << t << " " << i;
+    }
+    // Block and single-sample agree bit for bit on the slow path too.
+    std::vector<double> s(64), d(64), xb(64);
+    for (int i = 0; i < 64; ++i) {
+      s[i] = -1.1 + 2.2 * i / 63;
+      d[i] = i % 2 ? 1.0 : -1.0;
+    }
+    inv->drive_unit_block(s, d, xb);
+    for (int i = 0; i < 64; ++i)
+      ASSERT_EQ(xb[i], inv->drive_unit(s[i], d[i]));
+  }
+}
+
+TEST(HceInverse, RefusesLoopsWithoutInverse) {
+  for (auto p : {LoopParams{.y_power = 2}, LoopParams{.y_abs = true},
+                 LoopParams{.by = 0.1, .skew_kappa_rad = 1.2}}) {
     auto r = HceInverse::make(Loop::make(p).value());
     ASSERT_FALSE(r.ok());
     EXPECT_FALSE(r.error().field.empty());
+    EXPECT_FALSE(r.error().reason.empty());
   }
 }
 

@@ -33,7 +33,8 @@ struct FourierSeries {
 FourierSeries fourier_closed(const LoopParams& p);
 
 /// The spectrum of any curve's x(α) by the discrete Fourier transform on `samples` points
-/// (exact for trigonometric polynomials of order < samples/2).
+/// (exact for trigonometric polynomials of order < samples/2). The order is clamped to
+/// min(order, kMaxHarmonic, (samples − 1)/2).
 FourierSeries fourier_numeric(const Curve& c, int order, int samples = 1024);
 
 /// x(α) synthesized from a spectrum (2020:5; 2020 Fig. 2): A0/2 + Σ A_k cos kα + B_k sin kα.

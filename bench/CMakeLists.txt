@@ -1,4 +1,4 @@
 # Benchmarks (Google Benchmark): built by bench/run.sh in Release, never part of ctest.
 find_package(benchmark REQUIRED)
-add_executable(bench_model bench_model.cpp bench_report.cpp)
-target_link_libraries(bench_model PRIVATE spmscan_model benchmark::benchmark nlohmann_json::nlohmann_json)
+add_executable(bench_model bench_model.cpp bench_hce.cpp bench_report.cpp)
+target_link_libraries(bench_model PRIVATE spmscan_hce benchmark::benchmark nlohmann_json::nlohmann_json)

@@ -1,4 +1,4 @@
-// bench_model.cpp: cost of evaluating the loop model per sample, against bare sin/cos.
+// bench_model.cpp: the benchmark program — model evaluation figures and the report's main().
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -67,5 +67,8 @@ int main(int argc, char** argv) {
   return spmscan::bench::run_and_report(
       argc, argv,
       {{"loop_eval", "BM_LoopAt", "BM_SinCos", "ns/sample"},
-       {"loop_eval_with_derivatives", "BM_LoopJet", "BM_SinCos", "ns/sample"}});
+       {"loop_eval_with_derivatives", "BM_LoopJet", "BM_SinCos", "ns/sample"},
+       {"hce_inverse_block_throughput", "BM_HceInverseBlock", "BM_HceNaive", "Msamples/s", true},
+       {"hce_inverse_single_throughput", "BM_HceInverseSingle", "BM_HceNaive", "Msamples/s", true},
+       {"hce_axis_block_throughput", "BM_HceAxisBlock", "BM_HceNaive", "Msamples/s", true}});
 }

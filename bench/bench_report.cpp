@@ -49,10 +49,16 @@ int run_and_report(int argc, char** argv, const std::vector<Figure>& figures, in
       ++missing;
       continue;
     }
-    nlohmann::json j{
-        {"name", f.name},        {"value", m->second},          {"unit", f.unit},
-        {"baseline", b->second}, {"baseline_name", f.baseline}, {"ratio", m->second / b->second},
-        {"repeats", repeats},    {"statistic", "median"}};
+    const double value = f.rate ? 1e3 / m->second : m->second;
+    const double base = f.rate ? 1e3 / b->second : b->second;
+    nlohmann::json j{{"name", f.name},
+                     {"value", value},
+                     {"unit", f.unit},
+                     {"baseline", base},
+                     {"baseline_name", f.baseline},
+                     {"ratio", value / base},
+                     {"repeats", repeats},
+                     {"statistic", "median"}};
     std::cout << j.dump() << "\n";
   }
   return missing == 0 ? 0 : 1;

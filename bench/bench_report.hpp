@@ -11,7 +11,8 @@ struct Figure {
   std::string name;      ///< the figure's name in the report
   std::string measured;  ///< the Google Benchmark name of the measured case
   std::string baseline;  ///< the Google Benchmark name of its baseline
-  std::string unit;      ///< unit of value and baseline, e.g. "ns/sample"
+  std::string unit;      ///< unit of value and baseline, e.g. "ns/sample" or "Msamples/s"
+  bool rate = false;     ///< report 1000/(ns per item), i.e. million items per second
 };
 
 /// Runs every registered benchmark `repeats` times and prints, per figure, one line

@@ -20,6 +20,7 @@ target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohman
 # -fno-math-errno lets sqrt vectorize (nothing here reads errno).
 add_library(spmscan_hce STATIC
   hce/axis.cpp
+  hce/correction.cpp
   hce/creep.cpp
   hce/inverse.cpp
   hce/memory.cpp

@@ -44,6 +44,7 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
   h.sin13_ = std::sin(d13);
   h.cos23_ = std::cos(d23);
   h.sin23_ = std::sin(d23);
+  h.by_ = p.by;
   h.inv_by_ = 1.0 / p.by;
   h.x0_ = p.x0;
   h.y0_ = p.y0;

@@ -75,9 +75,9 @@ class HceInverse {
   /// (−1) branch, i.e. x at y = y0 ± by.
   double saturation_drive(double dir) const { return drive_unit(dir, dir) + x0_; }
 
-  double by() const { return 1.0 / inv_by_; }  ///< the loop's by
-  double x0() const { return x0_; }            ///< the loop's x shift
-  double y0() const { return y0_; }            ///< the loop's y shift
+  double by() const { return by_; }  ///< the loop's by
+  double x0() const { return x0_; }  ///< the loop's x shift
+  double y0() const { return y0_; }  ///< the loop's y shift
 
  private:
   HceInverse() = default;
@@ -87,7 +87,7 @@ class HceInverse {
   int k_ = 1;         // y_power
   double a_hat_ = 0, bx_hat_ = 0, tilt_ = 0;
   double cos13_ = 1, sin13_ = 0, cos23_ = 1, sin23_ = 0;
-  double inv_by_ = 1, x0_ = 0, y0_ = 0;
+  double by_ = 1, inv_by_ = 1, x0_ = 0, y0_ = 0;
   int m_ = 1, n_ = 1;
 };
 

@@ -13,10 +13,14 @@ void TurningPointMemory::reset(double at) {
 }
 
 void TurningPointMemory::reverse(TurningPoint at) {
-  // Rule 4: reversing exactly at the last turning point closes nothing and opens nothing.
+  // Rule 4: reversing where the branch began closes nothing and opens nothing — at the last
+  // turning point it erases it; at a saturation point the limit cycle simply turns.
   const double eps = 1e-12 * (upper_.y - lower_.y);
-  if (depth_ > 0 && std::abs(at.y - stack_[static_cast<std::size_t>(depth_ - 1)].y) <= eps) {
-    --depth_;
+  if (branch_.dir * (at.y - branch_.from.y) <= eps) {
+    if (depth_ > 0) --depth_;
+  } else if (depth_ == 0 && branch_.dir * (at.y - branch_.to.y) >= -eps) {
+    // Reversal at (or clamped beyond) the saturation point ahead: the limit cycle turns there
+    // and nothing is remembered — the scanner itself forgets its history at saturation.
   } else {
     if (depth_ == kMaxTurningPoints) {  // forget the innermost loop, keep the outer history
       depth_ -= 2;

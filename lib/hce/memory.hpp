@@ -33,7 +33,11 @@ struct MemoryBranch {
 /// 3. When the motion reaches the point a branch closes on, that minor loop is wiped out: the
 ///    two turning points of the loop are popped (one, when it was the only one) and the motion
 ///    continues on the branch that the loop had interrupted.
-/// 4. A reversal at the last turning point itself erases it instead of adding a loop of zero span.
+/// 4. A reversal at (or behind) the point the branch began — the last turning point, or the
+///    saturation point — adds no loop of zero span: it erases that turning point, or turns the
+///    limit cycle at its saturation point.
+/// 5. A reversal at or beyond the saturation point ahead (a clamped target) turns the limit
+///    cycle there and keeps no turning point: saturation wipes out all history.
 class TurningPointMemory {
  public:
   /// A memory whose limit cycle has the saturation points lower and upper.

@@ -236,6 +236,23 @@ TEST(HceAxis, MinorLoopRuleScripted) {
   EXPECT_NEAR(x700, ax.inverse().drive(700, 1.0), 1e-9);
 }
 
+// Saturation wipes out all history: after a clamped excursion the memory is the limit cycle.
+TEST(HceAxis, SaturationForgetsHistory) {
+  HceAxis ax =
+      HceAxis::make(Loop::make({.a = 32.6, .bx = 300, .by = 955, .m = 3, .n = 1}).value()).value();
+  ax.reset(-1.0);
+  for (double y : {0.0, 400.0, -200.0, 100.0})
+    ax.drive(y);  // nested loops
+  EXPECT_EQ(ax.memory().depth(), 3);
+  HceStatus st;
+  ax.drive(2000.0, &st);  // far beyond saturation: clamped, every loop wiped out
+  EXPECT_EQ(st, HceStatus::kClampedHigh);
+  EXPECT_EQ(ax.memory().depth(), 0);
+  const double x = ax.drive(500.0);  // turning at the clamp: the major descending branch
+  EXPECT_EQ(ax.memory().depth(), 0);
+  EXPECT_NEAR(x, ax.inverse().drive(500.0, -1.0), 1e-9);
+}
+
 // A window offset from the centre, scanned back and forth: the drive is periodic (the minor
 // loop closes on itself) and the memory does not grow.
 TEST(HceAxis, RepeatedMinorLoopClosesOnItself) {

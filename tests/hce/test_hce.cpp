@@ -242,8 +242,8 @@ TEST(HceAxis, SaturationForgetsHistory) {
       HceAxis::make(Loop::make({.a = 32.6, .bx = 300, .by = 955, .m = 3, .n = 1}).value()).value();
   ax.reset(-1.0);
   for (double y : {0.0, 400.0, -200.0, 100.0})
-    ax.drive(y);  // nested loops
-  EXPECT_EQ(ax.memory().depth(), 3);
+    ax.drive(y);  // turning at 400 and −200
+  EXPECT_EQ(ax.memory().depth(), 2);
   HceStatus st;
   ax.drive(2000.0, &st);  // far beyond saturation: clamped, every loop wiped out
   EXPECT_EQ(st, HceStatus::kClampedHigh);

@@ -1,0 +1,114 @@
+// window.cpp: validation and the affine maps of the scan window (targets and plane).
+#include "scan/window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "scan/check.hpp"
+
+namespace spmscan {
+namespace {
+
+using scan_check::bad;
+using scan_check::num;
+using scan_check::within;
+
+constexpr double kMaxNm = 1e9;  // one metre: anything larger is a units error
+// Cross-talk and non-orthogonality corrections are near the identity; a determinant outside
+// this range is a units error or a (nearly) singular matrix.
+constexpr double kMinDet = 0.1, kMaxDet = 10.0;
+constexpr double kMaxEntry = 10.0;
+constexpr double kMaxSlope = 1.0;  // 45°
+
+}  // namespace
+
+Result<Window> Window::make(const WindowConfig& c) {
+  if (!(c.size_x_nm > 0.0 && c.size_x_nm <= kMaxNm))
+    return bad("size_x_nm", c.size_x_nm, "0 < size_x_nm ≤ 1e9 nm");
+  if (!(c.size_y_nm > 0.0 && c.size_y_nm <= kMaxNm))
+    return bad("size_y_nm", c.size_y_nm, "0 < size_y_nm ≤ 1e9 nm");
+  if (!within(c.centre_x_nm, -kMaxNm, kMaxNm))
+    return bad("centre_x_nm", c.centre_x_nm, "−1e9 … 1e9 nm");
+  if (!within(c.centre_y_nm, -kMaxNm, kMaxNm))
+    return bad("centre_y_nm", c.centre_y_nm, "−1e9 … 1e9 nm");
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  if (!within(c.rotation_rad, -kTwoPi, kTwoPi))
+    return bad("rotation_rad", c.rotation_rad, "−2π … 2π rad");
+  for (int i = 0; i < 4; ++i) {
+    if (!within(c.calibration[i], -kMaxEntry, kMaxEntry))
+      return bad("calibration[" + std::to_string(i) + "]", c.calibration[i], "−10 … 10");
+  }
+  const auto& m = c.calibration;
+  const double det = m[0] * m[3] - m[1] * m[2];
+  if (!within(det, kMinDet, kMaxDet)) {
+    return ParamError{
+        "calibration",
+        "[" + num(m[0]) + ", " + num(m[1]) + "; " + num(m[2]) + ", " + num(m[3]) + "]",
+        "a matrix with determinant 0.1 … 10",
+        "its determinant is " + num(det) +
+            ": cross-talk corrections are near the identity and keep orientation"};
+  }
+  if (!within(c.plane_gx, -kMaxSlope, kMaxSlope))
+    return bad("plane_gx", c.plane_gx, "−1 … 1 (nm/nm, at most 45°)");
+  if (!within(c.plane_gy, -kMaxSlope, kMaxSlope))
+    return bad("plane_gy", c.plane_gy, "−1 … 1 (nm/nm, at most 45°)");
+
+  Window w;
+  w.cfg_ = c;
+  const double cs = std::cos(c.rotation_rad), sn = std::sin(c.rotation_rad);
+  const double hx = 0.5 * c.size_x_nm, hy = 0.5 * c.size_y_nm;
+  // Frame → sample: p = centre + [cs·hx, −sn·hy; sn·hx, cs·hy]·(u, v).
+  const double rxx = cs * hx, rxy = -sn * hy, ryx = sn * hx, ryy = cs * hy;
+  w.axx_ = m[0] * rxx + m[1] * ryx;
+  w.axy_ = m[0] * rxy + m[1] * ryy;
+  w.ayx_ = m[2] * rxx + m[3] * ryx;
+  w.ayy_ = m[2] * rxy + m[3] * ryy;
+  w.bx_ = m[0] * c.centre_x_nm + m[1] * c.centre_y_nm;
+  w.by_ = m[2] * c.centre_x_nm + m[3] * c.centre_y_nm;
+  w.gu_ = c.plane_gx * rxx + c.plane_gy * ryx;
+  w.gv_ = c.plane_gx * rxy + c.plane_gy * ryy;
+  w.g0_ = c.plane_gx * c.centre_x_nm + c.plane_gy * c.centre_y_nm;
+  return w;
+}
+
+AxisNm Window::at(double u, double v) const {
+  return {bx_ + axx_ * u + axy_ * v, by_ + ayx_ * u + ayy_ * v};
+}
+
+void Window::map(std::span<const double> u, std::span<const double> v, AxisNm offset,
+                 std::span<double> x, std::span<double> y) const {
+  const std::size_t n = std::min({u.size(), v.size(), x.size(), y.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = (bx_ + axx_ * u[i] + axy_ * v[i]) + offset.x;
+    y[i] = (by_ + ayx_ * u[i] + ayy_ * v[i]) + offset.y;
+  }
+}
+
+double Window::plane_at(double u, double v) const {
+  return g0_ + gu_ * u + gv_ * v;
+}
+
+void Window::plane(std::span<const double> u, std::span<const double> v,
+                   std::span<double> z) const {
+  const std::size_t n = std::min({u.size(), v.size(), z.size()});
+  for (std::size_t i = 0; i < n; ++i)
+    z[i] = g0_ + gu_ * u[i] + gv_ * v[i];
+}
+
+AxisBox Window::box(double u_extent) const {
+  AxisBox b{INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (double u : {-u_extent, u_extent}) {
+    for (double v : {-1.0, 1.0}) {
+      const AxisNm t = at(u, v);
+      b.x_min = std::min(b.x_min, t.x);
+      b.x_max = std::max(b.x_max, t.x);
+      b.y_min = std::min(b.y_min, t.y);
+      b.y_max = std::max(b.y_max, t.y);
+    }
+  }
+  return b;
+}
+
+}  // namespace spmscan

@@ -1,0 +1,74 @@
+// window.hpp: the scan window — frame coordinates to per-axis target displacements (nm).
+#pragma once
+
+#include <array>
+#include <span>
+
+#include "model/result.hpp"
+
+namespace spmscan {
+
+/// A pair of per-axis values in nm (or nm/s where a field says so), in axis coordinates: the
+/// units of the targets the HCE receives.
+struct AxisNm {
+  double x = 0.0;  ///< X axis
+  double y = 0.0;  ///< Y axis
+
+  friend bool operator==(const AxisNm&, const AxisNm&) = default;
+};
+
+/// The range of the targets over a region of the frame, per axis.
+struct AxisBox {
+  double x_min = 0.0;  ///< lowest X target
+  double x_max = 0.0;  ///< highest X target
+  double y_min = 0.0;  ///< lowest Y target
+  double y_max = 0.0;  ///< highest Y target
+};
+
+/// Where the frame lies on the sample, and how the scanner's axes reach it. A frame point
+/// (u, v) goes to the sample point p = centre + R(rotation)·(u·size_x/2, v·size_y/2) in
+/// orthogonal sample coordinates, then to the axis targets t = calibration·p + drift offset.
+struct WindowConfig {
+  double size_x_nm = 1000.0;  ///< image size along the frame's fast axis u
+  double size_y_nm = 1000.0;  ///< image size along the frame's slow axis v
+  double centre_x_nm = 0.0;   ///< window centre, sample x
+  double centre_y_nm = 0.0;   ///< window centre, sample y
+  double rotation_rad = 0.0;  ///< rotation of the frame about z, counter-clockwise from +x
+  /// Row-major 2×2 matrix from orthogonal sample coordinates to axis targets: the inverse of the
+  /// measured cross-talk M (true displacement = M·target), correcting X–Y cross-talk and the
+  /// axes' non-orthogonality. Identity when the axes are ideal.
+  std::array<double, 4> calibration{1.0, 0.0, 0.0, 1.0};
+  double plane_gx = 0.0;  ///< sample plane slope along sample x (nm/nm): z = gx·x + gy·y
+  double plane_gy = 0.0;  ///< sample plane slope along sample y (nm/nm)
+};
+
+/// A validated window: the affine maps frame → axis targets and frame → plane height.
+class Window {
+ public:
+  /// Validates a configuration; the error names the offending field.
+  static Result<Window> make(const WindowConfig& c);
+
+  /// Axis targets of one frame point, without drift.
+  AxisNm at(double u, double v) const;
+  /// Targets of a block: x[i], y[i] = at(u[i], v[i]) + offset, bit for bit; over the shortest
+  /// span. The offset (drift compensation, axis coordinates) is held over the block.
+  void map(std::span<const double> u, std::span<const double> v, AxisNm offset, std::span<double> x,
+           std::span<double> y) const;
+  /// Height of the sample plane at one frame point (nm), z = gx·x + gy·y at the sample point
+  /// before drift: drift moves the scanner after the sample, so the plane stays with the sample.
+  double plane_at(double u, double v) const;
+  /// Plane heights of a block: z[i] = plane_at(u[i], v[i]), bit for bit; over the shortest span.
+  void plane(std::span<const double> u, std::span<const double> v, std::span<double> z) const;
+  /// Range of the targets over the frame region [−u_extent, u_extent] × [−1, 1], without drift.
+  AxisBox box(double u_extent) const;
+
+  const WindowConfig& config() const { return cfg_; }  ///< the validated configuration
+
+ private:
+  Window() = default;
+  WindowConfig cfg_{};
+  double axx_ = 0, axy_ = 0, ayx_ = 0, ayy_ = 0, bx_ = 0, by_ = 0;  // t = A·(u, v) + b
+  double gu_ = 0, gv_ = 0, g0_ = 0;                                 // z = gu·u + gv·v + g0
+};
+
+}  // namespace spmscan

@@ -1,0 +1,110 @@
+// piezo.cpp: validation, calibration and the per-sample chain of the simulated axis.
+#include "sim/piezo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/check.hpp"
+
+namespace spmscan {
+
+using sim_detail::bad;
+using sim_detail::in;
+
+Result<PiezoConfig> validate(const PiezoConfig& c) {
+  if (!in(c.sample_rate_Hz, 1.0, 1e8)) {
+    return bad("sample_rate_Hz", c.sample_rate_Hz, "1 … 1e8 Hz");
+  }
+  if (auto r = validate(c.hysteresis, "hysteresis."); !r) return r.error();
+  if (auto r = validate(c.creep, "creep."); !r) return r.error();
+  if (c.creep.enabled && !(c.creep.min_time_s * c.sample_rate_Hz >= 1.0)) {
+    // Modes faster than a sample would act within one sample: meaningless, and a sign of units.
+    return bad("creep.min_time_s", c.creep.min_time_s,
+               "at least one sample period, 1/sample_rate_Hz");
+  }
+  if (auto r = validate(c.mechanics, "mechanics."); !r) return r.error();
+  if (auto r = validate(c.drift, "drift."); !r) return r.error();
+  if (auto r = validate(c.noise, "noise."); !r) return r.error();
+  return c;
+}
+
+Result<PiezoConfig> calibrate(const PiezoConfig& c, double v_peak_V, double y_peak_nm) {
+  if (auto r = validate(c); !r) return r.error();
+  if (!in(v_peak_V, 1e-3 * c.hysteresis.v_sat_V, 10.0 * c.hysteresis.v_sat_V)) {
+    return bad("v_peak_V", v_peak_V, "1e-3 … 10 times hysteresis.v_sat_V");
+  }
+  if (!in(y_peak_nm, 1e-6, 1e9)) return bad("y_peak_nm", y_peak_nm, "1e-6 … 1e9 nm");
+  Preisach p = Preisach::make(c.hysteresis).value();
+  // From negative saturation up to +v, down to −v, up to +v: wipe-out makes the loop closed
+  // from the first reversal on, and the operator is rate-independent, so the extrema suffice.
+  p.step(v_peak_V);
+  const double lo = p.step(-v_peak_V);
+  const double hi = p.step(v_peak_V);
+  const double half = 0.5 * (hi - lo);
+  if (!(half > 0.0)) {
+    return bad("v_peak_V", v_peak_V, "a drive that moves the scanner", "the cycle spans nothing");
+  }
+  PiezoConfig out = c;
+  out.hysteresis.y_sat_nm = c.hysteresis.y_sat_nm * y_peak_nm / half;
+  if (auto r = validate(out); !r) return r.error();
+  return out;
+}
+
+Result<SimPiezo> SimPiezo::make(const PiezoConfig& c) {
+  if (auto r = validate(c); !r) return r.error();
+  auto p = Preisach::make(c.hysteresis);
+  if (!p) return p.error();
+  auto k = Creep::make(c.creep, c.sample_rate_Hz);
+  if (!k) return k.error();
+  auto m = Mechanics::make(c.mechanics, c.sample_rate_Hz);
+  if (!m) return m.error();
+  SimPiezo s(c, std::move(p.value()), k.value(), m.value());
+  s.reset(-1);
+  return s;
+}
+
+SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, Creep k, Mechanics m)
+    : cfg_(c),
+      preisach_(std::move(p)),
+      creep_(k),
+      mech_(m),
+      drift_(c.drift, c.sample_rate_Hz),
+      normal_(c.noise.seed),
+      dt_(1.0 / c.sample_rate_Hz),
+      sigma_(c.noise.enabled ? c.noise.sigma_nm : 0.0) {}
+
+void SimPiezo::reset(int at) {
+  preisach_.reset(at);
+  const double h = preisach_.output();
+  creep_.reset(h);
+  mech_.reset(creep_.static_gain() * h);
+  drift_.reset();
+  samples_ = 0;
+  true_ = mech_.position();
+}
+
+double SimPiezo::step(double volts) {
+  const double h = preisach_.step(volts);
+  const double crept = creep_.step(h);
+  const double x = mech_.step(crept);
+  true_ = x + drift_.step();
+  ++samples_;
+  return true_;
+}
+
+double SimPiezo::sensor() const {
+  return samples_ == 0 ? true_ : true_ + noise(samples_ - 1);
+}
+
+std::size_t SimPiezo::step_block(std::span<const double> volts, std::span<double> true_nm,
+                                 std::span<double> sensor_nm) {
+  std::size_t n = std::min(volts.size(), true_nm.size());
+  if (!sensor_nm.empty()) n = std::min(n, sensor_nm.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    true_nm[i] = step(volts[i]);
+    if (!sensor_nm.empty()) sensor_nm[i] = true_ + noise(samples_ - 1);
+  }
+  return n;
+}
+
+}  // namespace spmscan

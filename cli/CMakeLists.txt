@@ -1,3 +1,13 @@
 # spmscan: the command-line program (offline model tools; later a client of the daemon).
-add_executable(spmscan main.cpp)
-target_link_libraries(spmscan PRIVATE spmscan_schema)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_executable(spmscan
+  main.cpp
+  loop_args.cpp
+  loop_plot.cpp
+  loop_props.cpp
+  loop_sample.cpp
+  plot.cpp
+)
+target_link_libraries(spmscan PRIVATE spmscan_schema CLI11::CLI11 PkgConfig::CAIRO)

@@ -1,0 +1,17 @@
+// commands.hpp: registration of the `spmscan loop` subcommands on the CLI11 command tree.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include "loop_args.hpp"
+
+namespace spmscan::cli {
+
+/// `spmscan loop sample`: points of a loop as CSV or JSON.
+void add_loop_sample(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop props`: the properties of a loop as one JSON object.
+void add_loop_props(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop plot`: a picture of one or more loops, SVG, PNG or PDF.
+void add_loop_plot(CLI::App& loop, const LoopArgs& args);
+
+}  // namespace spmscan::cli

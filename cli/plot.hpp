@@ -1,0 +1,47 @@
+// plot.hpp: drawing loops with cairo — axes, both branches with direction arrows, marked points.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/curve.hpp"
+#include "model/loop_params.hpp"
+
+namespace spmscan::cli {
+
+/// A point of a loop to mark and label, e.g. the split point (a, 0).
+struct MarkedPoint {
+  enum class Kind { kSplit, kSaturation, kRemanence };
+  Kind kind;          ///< decides the marker's shape
+  double x, y;        ///< where, in data units
+  std::string label;  ///< the text beside it, e.g. "+a" or "(bx, by)"
+};
+
+/// One loop to draw.
+struct PlotCurve {
+  const Curve* curve;               ///< the loop (not owned)
+  std::vector<MarkedPoint> marks;   ///< split, saturation and remanence points
+  std::vector<std::string> legend;  ///< legend lines: a heading, then the parameters
+};
+
+/// How the picture looks and where it goes.
+struct PlotStyle {
+  std::string format;    ///< "svg", "png" or "pdf"
+  std::string title;     ///< heading above the axes
+  std::string subtitle;  ///< a smaller line under it, e.g. the loop's equations (may be empty)
+  std::string x_label;   ///< text under the x axis
+  std::string y_label;   ///< text beside the y axis
+  int width = 1000;      ///< picture width, in points (PNG: pixels at scale 1)
+  int height = 640;      ///< picture height
+  double png_scale = 1;  ///< PNG pixels per point, e.g. 2 for high-density screens
+  int samples = 720;     ///< points drawn per branch
+  bool marks = true;     ///< draw the marked points
+  bool arrows = true;    ///< draw the direction arrows
+};
+
+/// The picture of the loops as the bytes of an SVG, PNG or PDF file; throws std::runtime_error
+/// when cairo fails.
+std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& style);
+
+}  // namespace spmscan::cli

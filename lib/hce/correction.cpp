@@ -1,6 +1,8 @@
 // correction.cpp: the slewed ramp to saturation, the hold, and the memory reset.
 #include "hce/correction.hpp"
 
+#include "model/param_check.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -16,9 +18,7 @@ double correction_error_estimate(const HceAxis& axis, const CorrectionParams& p)
 }
 
 Result<CompulsoryCorrection> CompulsoryCorrection::make(const CorrectionParams& p) {
-  auto bad = [](const char* f, double v, const char* allowed) {
-    return ParamError{f, std::to_string(v), allowed, {}};
-  };
+  using check::bad;
   if (!(p.slew_v_per_s > 0.0 && std::isfinite(p.slew_v_per_s))) {
     return bad("slew_v_per_s", p.slew_v_per_s, "a finite number > 0 V/s");
   }

@@ -1,17 +1,13 @@
 // creep.cpp: the mode bank of the logarithmic creep law and its recursion.
 #include "hce/creep.hpp"
 
+#include "model/param_check.hpp"
+
 #include <cmath>
 #include <string>
 
 namespace spmscan {
-namespace {
-
-ParamError bad(const char* field, double v, const char* allowed) {
-  return {field, std::to_string(v), allowed, {}};
-}
-
-}  // namespace
+using check::bad;
 
 Result<CreepModel> CreepModel::make(const CreepParams& p) {
   if (!(p.gamma_per_decade >= 0.0 && p.gamma_per_decade <= 0.2)) {

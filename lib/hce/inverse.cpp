@@ -1,6 +1,8 @@
 // inverse.cpp: coefficients, the root solve of the slow path, and the vectorizable block form.
 #include "hce/inverse.hpp"
 
+#include "model/param_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -31,7 +33,7 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
     if (!rising) {
       const bool rot = p.rotation_theta_rad != 0.0;
       return ParamError{rot ? "rotation_theta_rad" : "skew_kappa_rad",
-                        std::to_string(rot ? p.rotation_theta_rad : p.skew_kappa_rad),
+                        check::num(rot ? p.rotation_theta_rad : p.skew_kappa_rad),
                         "a tilt that keeps y rising along each branch (and an odd n)",
                         "y folds over along a branch: a displacement has two drives"};
     }

@@ -2,22 +2,17 @@
 #include "model/approximation.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <utility>
 
 #include "model/characteristic.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-// The shortest text that reads back as v.
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
+using check::num;
 
 std::string points(std::size_t n) {
   return std::to_string(n) + (n == 1 ? " point" : " points");

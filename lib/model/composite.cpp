@@ -1,6 +1,8 @@
 // composite.cpp: validation and output scale of a weighted sum of powers of loops (2020:27).
 #include "model/composite.hpp"
 
+#include "model/param_check.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -34,10 +36,10 @@ Result<CompositeLoop> CompositeLoop::make(const std::vector<CompositeTerm>& term
       return e;
     }
     if (!std::isfinite(t.x_weight)) {
-      return ParamError{at + "x_weight", std::to_string(t.x_weight), "a finite number", {}};
+      return ParamError{at + "x_weight", check::num(t.x_weight), "a finite number", {}};
     }
     if (!std::isfinite(t.y_weight)) {
-      return ParamError{at + "y_weight", std::to_string(t.y_weight), "a finite number", {}};
+      return ParamError{at + "y_weight", check::num(t.y_weight), "a finite number", {}};
     }
     if (t.x_power < 1 || t.x_power > kMaxPower) {
       return ParamError{at + "x_power", std::to_string(t.x_power), "an integer 1 … 99", {}};

@@ -6,19 +6,13 @@
 #include <string>
 
 #include "model/jet.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-ParamError bad(const char* field, double v, const char* allowed, std::string reason = {}) {
-  return {field, num(v), allowed, std::move(reason)};
-}
+using check::bad;
+using check::num;
 
 // Below this |denominator| of (2020:23) the corrected parameters blow up past any useful range.
 constexpr double kMinCorrectionDenominator = 1e-9;

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <string>
 
-#include "scan/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-using scan_check::bad;
-using scan_check::num;
-using scan_check::within;
+using check::bad;
+using check::num;
+using check::within;
 
 constexpr double kMaxNm = 1e9;        // one metre: anything larger is a units error
 constexpr double kMaxVelocity = 1e4;  // nm/s: 10 µm/s is no drift any more

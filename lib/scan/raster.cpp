@@ -5,14 +5,14 @@
 #include <cmath>
 #include <string>
 
-#include "scan/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-using scan_check::bad;
-using scan_check::num;
-using scan_check::within;
+using check::bad;
+using check::num;
+using check::within;
 
 constexpr int kMaxCount = 65536;
 // Strokes longer than this many samples are a units error (and overflow the 32-bit counters).

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <string>
 
-#include "scan/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-using scan_check::bad;
-using scan_check::within;
+using check::bad;
+using check::within;
 
 constexpr double kNmPerM = 1e9;
 

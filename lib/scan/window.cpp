@@ -6,14 +6,14 @@
 #include <numbers>
 #include <string>
 
-#include "scan/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 namespace {
 
-using scan_check::bad;
-using scan_check::num;
-using scan_check::within;
+using check::bad;
+using check::num;
+using check::within;
 
 constexpr double kMaxNm = 1e9;  // one metre: anything larger is a units error
 // Cross-talk and non-orthogonality corrections are near the identity; a determinant outside

@@ -3,12 +3,12 @@
 
 #include <cmath>
 
-#include "sim/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 
-using sim_detail::bad;
-using sim_detail::in;
+using check::bad;
+using check::within;
 
 namespace {
 
@@ -60,15 +60,15 @@ void shape_slow_end(const CreepConfig& c, const std::array<double, kMaxSimCreepM
 }  // namespace
 
 Result<CreepConfig> validate(const CreepConfig& c, const std::string& prefix) {
-  if (!in(c.gamma_per_decade, 0.0, 0.2)) {
+  if (!within(c.gamma_per_decade, 0.0, 0.2)) {
     return bad(prefix + "gamma_per_decade", c.gamma_per_decade,
                "0 … 0.2 per decade (typical PZT: 0.01 … 0.02)");
   }
-  if (!in(c.t0_s, 1e-4, 100.0)) return bad(prefix + "t0_s", c.t0_s, "1e-4 … 100 s");
-  if (!in(c.min_time_s, 1e-7, c.t0_s)) {
+  if (!within(c.t0_s, 1e-4, 100.0)) return bad(prefix + "t0_s", c.t0_s, "1e-4 … 100 s");
+  if (!within(c.min_time_s, 1e-7, c.t0_s)) {
     return bad(prefix + "min_time_s", c.min_time_s, "1e-7 s … t0_s");
   }
-  if (!in(c.horizon_s, 10.0 * c.t0_s, 1e7)) {
+  if (!within(c.horizon_s, 10.0 * c.t0_s, 1e7)) {
     return bad(prefix + "horizon_s", c.horizon_s, "10·t0_s … 1e7 s");
   }
   if (c.modes_per_decade < 1 || c.modes_per_decade > 8) {

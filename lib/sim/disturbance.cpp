@@ -1,28 +1,28 @@
 // disturbance.cpp: validation and set-up of drift and sensor noise.
 #include "sim/disturbance.hpp"
 
-#include "sim/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 
-using sim_detail::bad;
-using sim_detail::in;
+using check::bad;
+using check::within;
 
 Result<DriftConfig> validate(const DriftConfig& c, const std::string& prefix) {
-  if (!in(c.rate_nm_per_s, -1e3, 1e3)) {
+  if (!within(c.rate_nm_per_s, -1e3, 1e3)) {
     return bad(prefix + "rate_nm_per_s", c.rate_nm_per_s, "−1e3 … 1e3 nm/s");
   }
-  if (!in(c.thermal_nm, -1e6, 1e6)) {
+  if (!within(c.thermal_nm, -1e6, 1e6)) {
     return bad(prefix + "thermal_nm", c.thermal_nm, "−1e6 … 1e6 nm");
   }
-  if (!in(c.thermal_tau_s, 1e-3, 1e7)) {
+  if (!within(c.thermal_tau_s, 1e-3, 1e7)) {
     return bad(prefix + "thermal_tau_s", c.thermal_tau_s, "1e-3 … 1e7 s");
   }
   return c;
 }
 
 Result<NoiseConfig> validate(const NoiseConfig& c, const std::string& prefix) {
-  if (!in(c.sigma_nm, 0.0, 1e6)) return bad(prefix + "sigma_nm", c.sigma_nm, "0 … 1e6 nm");
+  if (!within(c.sigma_nm, 0.0, 1e6)) return bad(prefix + "sigma_nm", c.sigma_nm, "0 … 1e6 nm");
   return c;
 }
 

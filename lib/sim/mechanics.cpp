@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "sim/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 
-using sim_detail::bad;
-using sim_detail::in;
+using check::bad;
+using check::within;
 
 namespace {
 
@@ -71,10 +71,10 @@ void expm(const M3& a, M3& out) {
 
 Result<MechanicsConfig> validate(const MechanicsConfig& c, const std::string& prefix) {
   if (c.order < 0 || c.order > 2) return bad(prefix + "order", c.order, "0 (off), 1 or 2");
-  if (!in(c.frequency_Hz, 1e-3, 1e8)) {
+  if (!within(c.frequency_Hz, 1e-3, 1e8)) {
     return bad(prefix + "frequency_Hz", c.frequency_Hz, "1e-3 … 1e8 Hz");
   }
-  if (!in(c.damping, 1e-3, 10.0)) return bad(prefix + "damping", c.damping, "1e-3 … 10");
+  if (!within(c.damping, 1e-3, 10.0)) return bad(prefix + "damping", c.damping, "1e-3 … 10");
   return c;
 }
 

@@ -4,15 +4,15 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 
-using sim_detail::bad;
-using sim_detail::in;
+using check::bad;
+using check::within;
 
 Result<PiezoConfig> validate(const PiezoConfig& c) {
-  if (!in(c.sample_rate_Hz, 1.0, 1e8)) {
+  if (!within(c.sample_rate_Hz, 1.0, 1e8)) {
     return bad("sample_rate_Hz", c.sample_rate_Hz, "1 … 1e8 Hz");
   }
   if (auto r = validate(c.hysteresis, "hysteresis."); !r) return r.error();
@@ -30,10 +30,10 @@ Result<PiezoConfig> validate(const PiezoConfig& c) {
 
 Result<PiezoConfig> calibrate(const PiezoConfig& c, double v_peak_V, double y_peak_nm) {
   if (auto r = validate(c); !r) return r.error();
-  if (!in(v_peak_V, 1e-3 * c.hysteresis.v_sat_V, 10.0 * c.hysteresis.v_sat_V)) {
+  if (!within(v_peak_V, 1e-3 * c.hysteresis.v_sat_V, 10.0 * c.hysteresis.v_sat_V)) {
     return bad("v_peak_V", v_peak_V, "1e-3 … 10 times hysteresis.v_sat_V");
   }
-  if (!in(y_peak_nm, 1e-6, 1e9)) return bad("y_peak_nm", y_peak_nm, "1e-6 … 1e9 nm");
+  if (!within(y_peak_nm, 1e-6, 1e9)) return bad("y_peak_nm", y_peak_nm, "1e-6 … 1e9 nm");
   Preisach p = Preisach::make(c.hysteresis).value();
   // From negative saturation up to +v, down to −v, up to +v: wipe-out makes the loop closed
   // from the first reversal on, and the operator is rate-independent, so the extrema suffice.

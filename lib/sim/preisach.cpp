@@ -4,27 +4,27 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/check.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan {
 
-using sim_detail::bad;
-using sim_detail::in;
+using check::bad;
+using check::within;
 
 Result<PreisachConfig> validate(const PreisachConfig& c, const std::string& prefix) {
-  if (!in(c.v_sat_V, 1e-3, 1e4)) return bad(prefix + "v_sat_V", c.v_sat_V, "1e-3 … 1e4 V");
-  if (!in(c.y_sat_nm, 1e-6, 1e9)) return bad(prefix + "y_sat_nm", c.y_sat_nm, "1e-6 … 1e9 nm");
-  if (!in(c.reversible_fraction, 0.0, 0.99)) {
+  if (!within(c.v_sat_V, 1e-3, 1e4)) return bad(prefix + "v_sat_V", c.v_sat_V, "1e-3 … 1e4 V");
+  if (!within(c.y_sat_nm, 1e-6, 1e9)) return bad(prefix + "y_sat_nm", c.y_sat_nm, "1e-6 … 1e9 nm");
+  if (!within(c.reversible_fraction, 0.0, 0.99)) {
     return bad(prefix + "reversible_fraction", c.reversible_fraction, "0 … 0.99",
                "the rest is carried by the relays, which need some weight");
   }
-  if (!in(c.coercive_V, 1e-6 * c.v_sat_V, 10.0 * c.v_sat_V)) {
+  if (!within(c.coercive_V, 1e-6 * c.v_sat_V, 10.0 * c.v_sat_V)) {
     return bad(prefix + "coercive_V", c.coercive_V, "1e-6 … 10 times v_sat_V");
   }
-  if (!in(c.coercive_spread, 0.05, 3.0)) {
+  if (!within(c.coercive_spread, 0.05, 3.0)) {
     return bad(prefix + "coercive_spread", c.coercive_spread, "0.05 … 3 (σ of ln hc)");
   }
-  if (!in(c.interaction_V, 1e-3 * c.v_sat_V, 100.0 * c.v_sat_V)) {
+  if (!within(c.interaction_V, 1e-3 * c.v_sat_V, 100.0 * c.v_sat_V)) {
     return bad(prefix + "interaction_V", c.interaction_V, "1e-3 … 100 times v_sat_V");
   }
   if (c.levels < 8 || c.levels > 1024) {

@@ -1,23 +1,22 @@
-// check.hpp: configure-time validation helpers shared by lib/scan (internal, not a public API).
+// param_check.hpp: configure-time helpers that build a ParamError naming field, value and range.
 #pragma once
 
-#include <cmath>
-#include <cstdio>
+#include <charconv>
 #include <string>
 #include <utility>
 
 #include "model/result.hpp"
 
-namespace spmscan::scan_check {
+namespace spmscan::check {
 
-/// A double printed with full precision, as in the model's errors.
+/// The shortest text that reads back as v (0.1 prints as "0.1").
 inline std::string num(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
-/// The ParamError of a rejected number.
+/// The error of `field` holding v, outside `allowed` (with an optional reason).
 inline ParamError bad(std::string field, double v, std::string allowed, std::string reason = {}) {
   return {std::move(field), num(v), std::move(allowed), std::move(reason)};
 }
@@ -27,4 +26,4 @@ inline bool within(double v, double lo, double hi) {
   return v >= lo && v <= hi;
 }
 
-}  // namespace spmscan::scan_check
+}  // namespace spmscan::check

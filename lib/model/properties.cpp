@@ -9,9 +9,13 @@
 #include <numbers>
 
 #include "model/binomial.hpp"
+#include "model/brent.hpp"
 
 namespace spmscan {
 namespace {
+
+// Brent tolerance: α is in radians of O(1), so 1e-15 is at the rounding level.
+constexpr double kRootTol = 1e-15;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -26,63 +30,6 @@ constexpr int kInterceptSamples = 2048;
 constexpr double kTouchTolerance = 1e-9;
 // A first-harmonic phasor below this fraction of the largest |sample| is taken as absent.
 constexpr double kNoHarmonic = 1e-12;
-
-// Brent's root finder on [a, b] with f(a)·f(b) ≤ 0; α is in radians of O(1), so an absolute
-// floor of 1e-15 on the bracket width is at the rounding level.
-template <class F>
-double brent_root(F&& f, double a, double b, double fa, double fb) {
-  if (fa == 0.0) return a;
-  if (fb == 0.0) return b;
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  double c = b, fc = fb, d = b - a, e = d;
-  for (int iter = 0; iter < 200; ++iter) {
-    if ((fb > 0.0) == (fc > 0.0)) {
-      c = a;
-      fc = fa;
-      d = e = b - a;
-    }
-    if (std::abs(fc) < std::abs(fb)) {
-      a = b;
-      b = c;
-      c = a;
-      fa = fb;
-      fb = fc;
-      fc = fa;
-    }
-    const double tol = 2.0 * kEps * std::abs(b) + 0.5e-15;
-    const double xm = 0.5 * (c - b);
-    if (std::abs(xm) <= tol || fb == 0.0) return b;
-    if (std::abs(e) >= tol && std::abs(fa) > std::abs(fb)) {
-      const double s = fb / fa;
-      double p, q;
-      if (a == c) {  // secant step
-        p = 2.0 * xm * s;
-        q = 1.0 - s;
-      } else {  // inverse quadratic interpolation
-        const double qq = fa / fc, r = fb / fc;
-        p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-        q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-      }
-      if (p > 0.0) q = -q;
-      p = std::abs(p);
-      if (2.0 * p < std::min(3.0 * xm * q - std::abs(tol * q), std::abs(e * q))) {
-        e = d;
-        d = p / q;
-      } else {  // interpolation would leave the bracket or converge slowly: bisect
-        d = xm;
-        e = d;
-      }
-    } else {
-      d = xm;
-      e = d;
-    }
-    a = b;
-    fa = fb;
-    b += std::abs(d) > tol ? d : (xm > 0.0 ? tol : -tol);
-    fb = f(b);
-  }
-  return b;
-}
 
 // Adds one crossing, keeping value[] sorted; crossings beyond kMaxIntercepts are dropped.
 void add_intercept(Intercepts& r, double value, double alpha) {
@@ -130,7 +77,7 @@ Intercepts intercepts(const Curve& c, bool zero_y) {
     if (f0 == 0.0) {
       add_intercept(r, other(a0), a0);
     } else if ((f0 < 0.0) != (f1 < 0.0) && f1 != 0.0) {  // a crossing inside (a0, a1)
-      const double ar = brent_root(f, a0, a1, f0, f1);
+      const double ar = brent_root(f, a0, a1, f0, f1, kRootTol);
       add_intercept(r, other(ar), ar);
     } else if (f1 != 0.0 && fm != 0.0 && (fm < 0.0) == (f0 < 0.0) && std::abs(f0) < std::abs(fm) &&
                std::abs(f0) <= std::abs(f1)) {
@@ -139,12 +86,13 @@ Intercepts intercepts(const Curve& c, bool zero_y) {
       const double lo = a0 - h, hi = a1;
       const double dlo = df(lo), dhi = df(hi);
       if ((dlo < 0.0) == (dhi < 0.0) && dlo != 0.0 && dhi != 0.0) continue;
-      const double ae = brent_root(df, lo, hi, dlo, dhi);
+      const double ae = brent_root(df, lo, hi, dlo, dhi, kRootTol);
       const double fe = f(ae);
       if (std::abs(fe) <= touch) {
         add_intercept(r, other(ae), ae);
       } else if ((fe < 0.0) != (f0 < 0.0)) {
-        const double r0 = brent_root(f, lo, ae, fm, fe), r1 = brent_root(f, ae, hi, fe, f1);
+        const double r0 = brent_root(f, lo, ae, fm, fe, kRootTol),
+                     r1 = brent_root(f, ae, hi, fe, f1, kRootTol);
         add_intercept(r, other(r0), r0);
         add_intercept(r, other(r1), r1);
       }

@@ -13,5 +13,9 @@ void add_loop_sample(CLI::App& loop, const LoopArgs& args);
 void add_loop_props(CLI::App& loop, const LoopArgs& args);
 /// `spmscan loop plot`: a picture of one or more loops, SVG, PNG or PDF.
 void add_loop_plot(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop fit`: a loop identified from measured points, as one JSON object (and a plot).
+void add_loop_fit(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop compensate`: drive voltages for a trajectory through the HCE, as CSV.
+void add_loop_compensate(CLI::App& loop, const LoopArgs& args);
 
 }  // namespace spmscan::cli

@@ -128,6 +128,7 @@ void LoopArgs::add_to(CLI::App& loop) {
                           "JSON array holds several loops; repeatable (plot draws them all); "
                           "the flags below override the file's values"))
       ->type_name("FILE")
+      ->allow_extra_args(false)  // one file per --params, so a positional FILE may follow
       ->group(kGroup);
   for (auto& f : flags_) {
     const std::string help = std::string(f->help) + " [default " + default_text(f->key) + "]";
@@ -148,13 +149,18 @@ void LoopArgs::add_to(CLI::App& loop) {
           ->excludes("--dalpha1-rad");
 }
 
-json LoopArgs::overlay(json j, const std::string& where) const {
+std::string LoopArgs::given_flags() const {
   std::string given;
   for (const auto& f : flags_) {
     if (f->opt->count() > 0) given += (given.empty() ? "" : ", ") + f->opt->get_name();
   }
   if (phase_tilt_opt_->count() > 0)
     given += (given.empty() ? "" : ", ") + std::string("--phase-tilt-deg");
+  return given;
+}
+
+json LoopArgs::overlay(json j, const std::string& where) const {
+  const std::string given = given_flags();
   if (given.empty() || !j.is_object()) return j;
   if (j.contains("terms")) {
     throw UsageError("loop parameter flags (" + given + ") do not apply to the composite loop" +

@@ -49,6 +49,9 @@ class LoopArgs {
   std::vector<GivenLoop> loops() const;
   /// Exactly one loop, for subcommands that take one; throws UsageError otherwise.
   GivenLoop one_loop(const std::string& subcommand) const;
+  /// The loop-parameter flags given on the command line, comma-separated (--params is not one of
+  /// them); empty when none was given.
+  std::string given_flags() const;
 
  private:
   struct Flag;

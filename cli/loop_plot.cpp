@@ -68,6 +68,8 @@ void remanence_marks(const Curve& c, PlotCurve& pc, bool symbolic) {
   }
 }
 
+}  // namespace
+
 PlotCurve plain_curve(const Loop& loop) {
   const LoopParams& p = loop.params();
   PlotCurve pc{&loop, {}, {}};
@@ -123,6 +125,8 @@ PlotCurve plain_curve(const Loop& loop) {
                    : ""));
   return pc;
 }
+
+namespace {
 
 PlotCurve composite_curve(const CompositeLoop& c) {
   PlotCurve pc{&c, {}, {}};

@@ -26,7 +26,8 @@ loops (2020:27) are keys of the loop parameter object (docs/loop-schema.md).
 
 Loop parameters come from --params FILE ('-' reads stdin) and from the flags, which override
 the file's values; unset keys take their defaults. Angles are in radians except
---phase-tilt-deg. The flags may be given before or after the subcommand name.
+--phase-tilt-deg. The flags may be given before or after the subcommand name. `fit` takes
+none of them: it finds the parameters of a loop from measured points.
 
 Examples:
   spmscan loop sample --m 3 --n 3 --count 100 > loop.csv
@@ -34,7 +35,9 @@ Examples:
   spmscan loop props --a 32.6 --bx 300 --by 955 --m 3 --n 1
   echo '{"a": 0.1, "n": 2}' | spmscan loop props --params - --m 5
   spmscan loop plot --params leaf.json --params classical.json --out loops.svg
-  spmscan loop plot --phase-tilt-deg 20 --out tilted.png --title "Tilted classical loop")";
+  spmscan loop plot --phase-tilt-deg 20 --out tilted.png --title "Tilted classical loop"
+  spmscan loop fit data.csv --t-col 2 --t-from 3.356 --y-scale 1000 --params-out loop.json
+  spmscan loop compensate --params loop.json trajectory.txt --start lower > drive.csv)";
 
 // CLI11 messages are one line already; a stray newline would break the one-line promise.
 std::string one_line(std::string s) {
@@ -60,7 +63,8 @@ std::string help_tree(const CLI::App& a, const std::string& prev) {
 }
 
 // The help of the command asked about: `spmscan --help` and `spmscan loop --help` explain every
-// option below them; a subcommand's own help adds the loop-parameter options it falls through to.
+// option below them; a subcommand's own help adds the loop-parameter options it falls through to
+// (fit takes none).
 std::string help_for(const CLI::App& app, const CLI::App& loop) {
   const CLI::App* at = &app;
   std::string prev;
@@ -69,6 +73,7 @@ std::string help_for(const CLI::App& app, const CLI::App& loop) {
     at = at->get_subcommands().front();
   }
   if (at == &app || at == &loop) return help_tree(*at, prev);
+  if (!at->get_fallthrough()) return at->help(prev);
   const auto shared =
       loop.get_options([](const CLI::Option* o) { return o->get_name() != "--help"; });
   CLI::Formatter f;
@@ -90,13 +95,16 @@ int main(int argc, char** argv) {
   app.get_formatter()->column_width(kHelpColumn);
   app.footer(kTopFooter);
 
-  CLI::App* loop = app.add_subcommand("loop", "sample, describe and plot a hysteresis loop");
+  CLI::App* loop =
+      app.add_subcommand("loop", "sample, describe, plot, fit and compensate a hysteresis loop");
   loop->require_subcommand(1);
   spmscan::cli::LoopArgs args;
   args.add_to(*loop);
   spmscan::cli::add_loop_sample(*loop, args);
   spmscan::cli::add_loop_props(*loop, args);
   spmscan::cli::add_loop_plot(*loop, args);
+  spmscan::cli::add_loop_fit(*loop, args);
+  spmscan::cli::add_loop_compensate(*loop, args);
   loop->footer(kLoopFooter);  // set after the subcommands, which would inherit it
 
   try {

@@ -1,4 +1,4 @@
-// plot.cpp: the loop picture — cairo surfaces, axes with nice ticks, branches, arrows, legend.
+// plot.cpp: the loop picture — cairo surfaces, nice ticks, branches, arrows, dots, legend.
 #include "plot.hpp"
 
 #include <cairo-pdf.h>
@@ -27,6 +27,10 @@ constexpr Rgb kInk{0.13, 0.13, 0.13};
 constexpr Rgb kGrid{0.90, 0.90, 0.90};
 constexpr Rgb kZeroAxis{0.55, 0.55, 0.55};
 constexpr double kDescendingDash[] = {7.0, 4.0};
+// Measured points: neutral tones, so that the loops drawn over them keep their colours.
+constexpr Rgb kDotPalette[] = {{0.40, 0.40, 0.40}, {0.85, 0.55, 0.15}, {0.45, 0.65, 0.45}};
+constexpr double kDotAlpha = 0.5;
+constexpr double kDotRadius = 2.0;
 constexpr const char* kFont = "DejaVu Sans";
 
 void set(cairo_t* cr, Rgb c, double alpha = 1.0) {
@@ -180,6 +184,20 @@ void marker(cairo_t* cr, MarkedPoint::Kind k, double x, double y, Rgb c) {
   cairo_stroke(cr);
 }
 
+// A point series as one path of small discs, filled once: where dots overlap the tone stays the
+// same, so a dense series reads as a band rather than a blot.
+void dots(cairo_t* cr, const PlotPoints& p, std::size_t index, const Frame& f) {
+  const std::size_t n = std::min(p.x.size(), p.y.size());
+  const std::size_t stride = std::max<std::size_t>(1, (n + kMaxPlotPoints - 1) / kMaxPlotPoints);
+  cairo_new_path(cr);
+  for (std::size_t i = 0; i < n; i += stride) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, f.px(p.x[i]), f.py(p.y[i]), kDotRadius, 0, 2 * std::numbers::pi);
+  }
+  set(cr, kDotPalette[index % std::size(kDotPalette)], kDotAlpha);
+  cairo_fill(cr);
+}
+
 struct Box {
   double x0, y0, x1, y1;
   bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
@@ -305,8 +323,9 @@ void legend_line(cairo_t* cr, double x, double y, Rgb c, bool dashed) {
   arrow(cr, {{x, y}, {x + 17, y}, {x + 34, y}, {x + 35, y}}, 0.55);
 }
 
-void legend(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s, double x0,
-            double y0, double width) {
+void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
+            const std::vector<PlotPoints>& points, const PlotStyle& s, double x0, double y0,
+            double width) {
   const double line = 17.0, pad = 12.0;
   auto fit_font = [&](const std::string& t, double size, bool bold, double room) {
     font(cr, size, bold);  // shrink a line that would overflow the panel
@@ -340,6 +359,19 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& 
   cairo_stroke(cr);
   y += 12;
   const Rgb key{0.35, 0.35, 0.35};
+  for (std::size_t k = 0; k < points.size(); ++k) {  // three dots of the series' tone
+    cairo_new_path(cr);
+    for (int d = 0; d < 3; ++d) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, x0 + pad + 7 + 10 * d, y + 6, 2.4, 0, 2 * std::numbers::pi);
+    }
+    set(cr, kDotPalette[k % std::size(kDotPalette)], 0.8);
+    cairo_fill(cr);
+    set(cr, kInk);
+    fit_font(points[k].legend, 12.5, false, width - 2 * pad - 44);
+    text(cr, points[k].legend, x0 + pad + 44, y + 6, 0.0, 0.5);
+    y += line + 2;
+  }
   const struct {
     const char* text;
     int kind;  // −2 ascending line, −1 descending line, else a MarkedPoint::Kind
@@ -368,7 +400,8 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& 
   cairo_stroke(cr);
 }
 
-void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s) {
+void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<PlotPoints>& points,
+          const PlotStyle& s) {
   const double W = s.width, H = s.height;
   const double legend_w = std::clamp(W * 0.3, 220.0, 320.0);
   cairo_set_source_rgb(cr, 1, 1, 1);
@@ -387,6 +420,10 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s)
     for (const auto& m : c.marks)
       extend(m.x, m.y);
   }
+  for (const auto& p : points) {
+    for (std::size_t i = 0; i < std::min(p.x.size(), p.y.size()); ++i)
+      extend(p.x[i], p.y[i]);
+  }
   const Axis ax = Axis::fit(xlo, xhi), ay = Axis::fit(ylo, yhi);
   const double left = std::max(84.0, widest_y_tick(cr, ay) + 44.0);
   Frame f{left, 62.0, W - legend_w - 28.0, H - 62.0, ax, ay};
@@ -404,6 +441,8 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s)
   cairo_save(cr);
   cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
   cairo_clip(cr);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    dots(cr, points[k], k, f);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const Rgb c = kPalette[i % std::size(kPalette)];
@@ -411,7 +450,7 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s)
       const auto pts = branch_polyline(*curves[i].curve, b, s.samples, f);
       const bool dashed = b == Branch::kDescending;
       set(cr, c);
-      cairo_set_line_width(cr, 2.2);
+      cairo_set_line_width(cr, points.empty() ? 2.2 : 1.8);  // thinner over data: it shows
       cairo_set_dash(cr, dashed ? kDescendingDash : nullptr, dashed ? 2 : 0, 0);
       stroke_polyline(cr, pts);
       cairo_set_dash(cr, nullptr, 0, 0);
@@ -445,7 +484,7 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s)
     }
   }
   cairo_restore(cr);
-  legend(cr, curves, s, f.right + 20.0, f.top, legend_w);
+  legend(cr, curves, points, s, f.right + 20.0, f.top, legend_w);
 }
 
 cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
@@ -470,7 +509,8 @@ void check(cairo_status_t st) {
 
 }  // namespace
 
-std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& style) {
+std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& style,
+                        const std::vector<PlotPoints>& points) {
   std::string bytes;
   Surface surface;
   if (style.format == "svg") {
@@ -487,7 +527,7 @@ std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& s
   {
     Context cr(cairo_create(surface.get()));
     if (style.format == "png") cairo_scale(cr.get(), style.png_scale, style.png_scale);
-    draw(cr.get(), curves, style);
+    draw(cr.get(), curves, points, style);
     check(cairo_status(cr.get()));
   }
   if (style.format == "png") {

@@ -8,6 +8,10 @@
 #include "model/curve.hpp"
 #include "model/loop_params.hpp"
 
+namespace spmscan {
+class Loop;
+}
+
 namespace spmscan::cli {
 
 /// A point of a loop to mark and label, e.g. the split point (a, 0).
@@ -25,6 +29,16 @@ struct PlotCurve {
   std::vector<std::string> legend;  ///< legend lines: a heading, then the parameters
 };
 
+/// Measured points drawn as dots under the loops, e.g. the data a loop was fitted to. At most
+/// kMaxPlotPoints are drawn, every k-th of a longer series.
+struct PlotPoints {
+  std::vector<double> x, y;  ///< the points, in data units (same length)
+  std::string legend;        ///< its line in the legend's key, e.g. "measured, 5001 points"
+};
+
+/// Most points of a PlotPoints series drawn; a longer series is thinned evenly.
+inline constexpr std::size_t kMaxPlotPoints = 20000;
+
 /// How the picture looks and where it goes.
 struct PlotStyle {
   std::string format;    ///< "svg", "png" or "pdf"
@@ -40,8 +54,13 @@ struct PlotStyle {
   bool arrows = true;    ///< draw the direction arrows
 };
 
-/// The picture of the loops as the bytes of an SVG, PNG or PDF file; throws std::runtime_error
-/// when cairo fails.
-std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& style);
+/// The picture of the loops, over the point series `points` if any, as the bytes of an SVG, PNG
+/// or PDF file; throws std::runtime_error when cairo fails.
+std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& style,
+                        const std::vector<PlotPoints>& points = {});
+
+/// A plain loop as `spmscan loop plot` draws it: its split, saturation and remanence points and
+/// its legend (type, parameters, remanence, area); defined in loop_plot.cpp.
+PlotCurve plain_curve(const Loop& loop);
 
 }  // namespace spmscan::cli

@@ -1,13 +1,16 @@
 // axis.cpp: the affine map of the memory's branch onto the major loop, per sample and per block.
 #include "hce/axis.hpp"
 
+#include "model/param_check.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace spmscan {
 
-HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem) : inverse_(inv), memory_(mem) {
+HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt)
+    : inverse_(inv), memory_(mem), options_(opt) {
   x_unit_lo_ = inverse_.drive_unit(-1.0, 1.0);
   x_unit_hi_ = inverse_.drive_unit(1.0, 1.0);
   // The extreme drives of the limit cycle: sample both branches densely (configure time only).
@@ -26,7 +29,11 @@ HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem) : inverse_(inv),
   map_prev_ = map_;
 }
 
-Result<HceAxis> HceAxis::make(const Loop& loop) {
+Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
+  if (!(options.minor_split_exponent >= 0.5 && options.minor_split_exponent <= 4.0)) {
+    return check::bad("minor_split_exponent", options.minor_split_exponent,
+                      "0.5 … 4 (1: the 1995 rule)");
+  }
   auto inv = HceInverse::make(loop);
   if (!inv) return inv.error();
   const LoopParams& p = loop.params();
@@ -37,7 +44,7 @@ Result<HceAxis> HceAxis::make(const Loop& loop) {
   const HceInverse& h = inv.value();
   const TurningPoint lower{h.saturation_drive(-1.0), h.y0() - h.by()};
   const TurningPoint upper{h.saturation_drive(1.0), h.y0() + h.by()};
-  return HceAxis(h, TurningPointMemory(lower, upper));
+  return HceAxis(h, TurningPointMemory(lower, upper), options);
 }
 
 void HceAxis::reset(double at) {
@@ -66,6 +73,10 @@ void HceAxis::refresh_map() {
     m.kx = 0.0;
   }
   m.x_off = b.from.x - m.kx * x_from_unit;
+  // Minor loops thinner than the scaled limit cycle: a* = a·kx^p, i.e. the split weighted by
+  // kx^(p − 1) on top of the scaling (exactly 1 for the limit cycle and for p = 1).
+  const double kx_abs = std::min(1.0, std::abs(m.kx));
+  m.w = b.major ? 1.0 : std::pow(kx_abs, options_.minor_split_exponent - 1.0);
   map_ = m;
   map_version_ = memory_.version();
 }
@@ -74,7 +85,8 @@ const HceAxis::Map& HceAxis::step(double y, double* s_out) {
   // At a reversal the memory needs the drive of the previous sample: recompute it from the map
   // it was rendered with (the same arithmetic as the block pass, so the same bits).
   memory_.follow(y, [this] {
-    return map_prev_.x_off + map_prev_.kx * inverse_.drive_unit(s_prev_, map_prev_.dir);
+    return map_prev_.x_off +
+           map_prev_.kx * inverse_.drive_unit(s_prev_, map_prev_.dir, map_prev_.w);
   });
   if (memory_.version() != map_version_) refresh_map();
   *s_out = map_.s_off + map_.s_gain * y;
@@ -89,12 +101,12 @@ double HceAxis::drive(double y, HceStatus* status) {
   if (status)
     *status =
         s < -1.0 ? HceStatus::kClampedLow : (s > 1.0 ? HceStatus::kClampedHigh : HceStatus::kOk);
-  return m.x_off + m.kx * inverse_.drive_unit(s, m.dir);
+  return m.x_off + m.kx * inverse_.drive_unit(s, m.dir, m.w);
 }
 
 HceBlockReport HceAxis::drive_block(std::span<const double> y, std::span<double> x) {
   constexpr std::size_t kChunk = 256;
-  alignas(64) double s[kChunk], dir[kChunk], kx[kChunk], xoff[kChunk], xu[kChunk];
+  alignas(64) double s[kChunk], dir[kChunk], kx[kChunk], xoff[kChunk], w[kChunk], xu[kChunk];
   HceBlockReport r;
   const std::size_t total = std::min(y.size(), x.size());
   for (std::size_t base = 0; base < total; base += kChunk) {
@@ -108,8 +120,9 @@ HceBlockReport HceAxis::drive_block(std::span<const double> y, std::span<double>
       dir[i] = m.dir;
       kx[i] = m.kx;
       xoff[i] = m.x_off;
+      w[i] = m.w;
     }
-    inverse_.drive_unit_block({s, len}, {dir, len}, {xu, len});
+    inverse_.drive_unit_block({s, len}, {dir, len}, {xu, len}, {w, len});
     for (std::size_t i = 0; i < len; ++i)
       x[base + i] = xoff[i] + kx[i] * xu[i];
   }

@@ -16,6 +16,14 @@ struct HceBlockReport {
   std::uint32_t reversals = 0;     ///< turning points met (branch changes of the memory)
 };
 
+/// Options of the HCE of one axis.
+struct HceOptions {
+  /// p of the minor-loop split a* = a·(bx*/bx)^p. p = 1 is the 1995 rule (the limit cycle scaled
+  /// to the turning points, 1995 Fig. 2); p > 1 makes small loops thinner than that, as real PZT
+  /// (and the simulated piezo) shows — identify it from one minor loop. 0.5 … 4.
+  double minor_split_exponent = 1.0;
+};
+
 /// Desired displacement → drive voltage for one axis, following the motion's history: each
 /// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at
 /// a saturation point (compulsory correction, 1995 end of §III) — call reset() after driving
@@ -25,7 +33,7 @@ class HceAxis {
  public:
   /// The HCE of a loop; fails for loops it cannot invert in closed form (y not harmonic) and for
   /// Crescent loops (even n), whose branches are not one-to-one in x.
-  static Result<HceAxis> make(const Loop& loop);
+  static Result<HceAxis> make(const Loop& loop, const HceOptions& options = {});
 
   /// Re-initializes the memory at the saturation point `at` (−1 lower, +1 upper).
   void reset(double at);
@@ -45,17 +53,18 @@ class HceAxis {
   double drive_max() const { return drive_max_; }  ///< see drive_min()
 
  private:
-  HceAxis(const HceInverse& inv, TurningPointMemory mem);
+  HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt);
   // Affine map of the current branch onto the major one: s = s_off + s_gain·y and
   // x = x_off + kx·X(s), refreshed whenever the memory's branch changes.
   struct Map {
-    double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0;
+    double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0, w = 1;
   };
   void refresh_map();
   const Map& step(double y, double* s_out);
 
   HceInverse inverse_;
   TurningPointMemory memory_;
+  HceOptions options_;
   Map map_{};
   std::uint64_t map_version_ = ~0ull;
   double x_unit_lo_ = 0, x_unit_hi_ = 0;  // X(−1), X(+1): unit drives at the saturation points

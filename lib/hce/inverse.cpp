@@ -52,6 +52,8 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
   h.y0_ = p.y0;
   h.m_ = p.m;
   h.n_ = p.n;
+  h.split_lo_ = ipow(h.sin13_, p.m);   // C1 = −s·sin(Δα1 − Δα3) at s = −1
+  h.split_hi_ = ipow(-h.sin13_, p.m);  // and at s = +1
   return h;
 }
 
@@ -77,12 +79,13 @@ double HceInverse::solve_sigma(double s) const {
 }
 
 void HceInverse::drive_unit_block(std::span<const double> s, std::span<const double> dir,
-                                  std::span<double> x) const {
+                                  std::span<double> x, std::span<const double> split_weight) const {
   // Passes over chunks that fit in L1: each inner loop is a plain array loop the compiler
   // vectorizes, and performs the same operations in the same order as drive_unit().
   constexpr std::size_t kChunk = 256;
   alignas(64) double sv[kChunk], c1[kChunk], s2[kChunk], p1[kChunk], p2[kChunk], pn[kChunk];
-  const std::size_t total = std::min({s.size(), dir.size(), x.size()});
+  std::size_t total = std::min({s.size(), dir.size(), x.size()});
+  if (!split_weight.empty()) total = std::min(total, split_weight.size());
   for (std::size_t base = 0; base < total; base += kChunk) {
     const std::size_t len = std::min(kChunk, total - base);
     const double* si = s.data() + base;
@@ -114,8 +117,11 @@ void HceInverse::drive_unit_block(std::span<const double> s, std::span<const dou
       for (std::size_t i = 0; i < len; ++i)
         pn[i] *= sv[i];
     double* xi = x.data() + base;
+    const bool weighted = !split_weight.empty();
     for (std::size_t i = 0; i < len; ++i) {
-      xi[i] = a_hat_ * p1[i] + bx_hat_ * p2[i] + tilt_ * (sv[i] - pn[i]);
+      const double w = weighted ? split_weight[base + i] : 1.0;
+      const double chord = 0.5 * (1.0 - sv[i]) * split_lo_ + 0.5 * (1.0 + sv[i]) * split_hi_;
+      xi[i] = a_hat_ * (w * p1[i] + (1.0 - w) * chord) + bx_hat_ * p2[i] + tilt_ * (sv[i] - pn[i]);
     }
   }
 }

@@ -40,8 +40,11 @@ class HceInverse {
   }
 
   /// Drive for the normalized target s ∈ [−1, 1] on the branch of direction dir (+1 ascending,
-  /// −1 descending), without the shift x0. s outside [−1, 1] is clamped.
-  double drive_unit(double s, double dir) const {
+  /// −1 descending), without the shift x0. s outside [−1, 1] is clamped. split_weight w scales
+  /// the splitting curve â·C1^m about its chord between the saturation points,
+  /// w·â·C1^m + (1 − w)·â·L(s), so that the branch still ends where it did: w = 1 is the loop
+  /// itself; minor loops use w < 1 to be thinner than the scaled limit cycle (HceOptions).
+  double drive_unit(double s, double dir, double split_weight = 1.0) const {
     s = sigma_of(s);
     const double r = 1.0 - s * s;
     const double c = dir * std::sqrt(r > 0.0 ? r : 0.0);
@@ -54,7 +57,9 @@ class HceInverse {
       p2 *= s2;
     for (int k = 0; k < n_; ++k)
       pn *= s;
-    return a_hat_ * p1 + bx_hat_ * p2 + tilt_ * (s - pn);
+    const double chord = 0.5 * (1.0 - s) * split_lo_ + 0.5 * (1.0 + s) * split_hi_;
+    return a_hat_ * (split_weight * p1 + (1.0 - split_weight) * chord) + bx_hat_ * p2 +
+           tilt_ * (s - pn);
   }
 
   /// Drive for the target y on the branch of direction dir; status says whether y was clamped.
@@ -66,10 +71,11 @@ class HceInverse {
     return drive_unit(s, dir) + x0_;
   }
 
-  /// The same as drive_unit for a block: x[i] = drive_unit(s[i], dir[i]). Bit-identical to the
-  /// single-sample call; written as passes over the block so that the compiler vectorizes it.
-  void drive_unit_block(std::span<const double> s, std::span<const double> dir,
-                        std::span<double> x) const;
+  /// The same as drive_unit for a block: x[i] = drive_unit(s[i], dir[i], w[i]) (w empty: 1).
+  /// Bit-identical to the single-sample call; written as passes over the block so that the
+  /// compiler vectorizes it.
+  void drive_unit_block(std::span<const double> s, std::span<const double> dir, std::span<double> x,
+                        std::span<const double> split_weight = {}) const;
 
   /// Drive at the saturation point of direction dir: the end of the ascending (+1) or descending
   /// (−1) branch, i.e. x at y = y0 ± by.
@@ -86,6 +92,7 @@ class HceInverse {
   double tau_y_ = 0;  // tilt of y over by: u(σ) = σ^k + τ·(σ − σⁿ)
   int k_ = 1;         // y_power
   double a_hat_ = 0, bx_hat_ = 0, tilt_ = 0;
+  double split_lo_ = 0, split_hi_ = 0;  // C1^m at s = −1 and s = +1 (c = 0 there)
   double cos13_ = 1, sin13_ = 0, cos23_ = 1, sin23_ = 0;
   double by_ = 1, inv_by_ = 1, x0_ = 0, y0_ = 0;
   int m_ = 1, n_ = 1;

@@ -1,6 +1,7 @@
 // test_hce.cpp: the closed-form HCE and its minor-loop memory against the forward model.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -152,7 +153,8 @@ TEST(HceAxis, BlockAndSingleSampleAgreeBitForBit) {
   std::mt19937 rng(7);
   for (int t = 0; t < 40; ++t) {
     const Loop loop = Loop::make(random_params(rng, true)).value();
-    HceAxis single = HceAxis::make(loop).value();
+    const HceOptions opt{.minor_split_exponent = t % 2 ? 1.0 : 1.8};
+    HceAxis single = HceAxis::make(loop, opt).value();
     HceAxis block = single;
     single.reset(-1.0);
     block.reset(-1.0);
@@ -251,6 +253,49 @@ TEST(HceAxis, SaturationForgetsHistory) {
   const double x = ax.drive(500.0);  // turning at the clamp: the major descending branch
   EXPECT_EQ(ax.memory().depth(), 0);
   EXPECT_NEAR(x, ax.inverse().drive(500.0, -1.0), 1e-9);
+}
+
+// p > 1 makes minor loops thinner than the scaled limit cycle, and they still close on their
+// turning points; the limit cycle itself is unchanged.
+TEST(HceAxis, MinorSplitExponentThinsMinorLoopsOnly) {
+  const Loop loop = Loop::make({.a = 32.6,
+                                .bx = 300,
+                                .by = 955,
+                                .m = 3,
+                                .n = 1,
+                                .dalpha1_rad = 0.1,
+                                .dalpha2_rad = -0.05})
+                        .value();
+  auto width = [&](double p) {  // split of a ±300 nm minor loop at y = 0
+    HceAxis ax = HceAxis::make(loop, {.minor_split_exponent = p}).value();
+    ax.reset(-1.0);
+    for (int i = 0; i <= 400; ++i)
+      ax.drive(-955.0 + 1255.0 * i / 400);  // up to 300
+    double down = 0, up = 0, at_top = 0;
+    for (int c = 0; c < 3; ++c) {
+      for (int i = 0; i <= 400; ++i) {
+        const double x = ax.drive(300.0 - 600.0 * i / 400);
+        if (i == 200) down = x;
+      }
+      for (int i = 0; i <= 400; ++i) {
+        const double x = ax.drive(-300.0 + 600.0 * i / 400);
+        if (i == 200) up = x;
+        if (i == 400) at_top = x;
+      }
+    }
+    return std::array<double, 2>{up - down, at_top};
+  };
+  const auto w1 = width(1.0), w2 = width(2.0);
+  EXPECT_GT(w1[0], 0.0);
+  EXPECT_LT(w2[0], 0.6 * w1[0]);    // thinner
+  EXPECT_NEAR(w2[1], w1[1], 1e-9);  // the same turning point
+  HceAxis a1 = HceAxis::make(loop).value(),
+          a2 = HceAxis::make(loop, {.minor_split_exponent = 2.0}).value();
+  a1.reset(-1.0);
+  a2.reset(-1.0);
+  for (int i = 0; i <= 100; ++i)
+    EXPECT_EQ(a1.drive(-955.0 + 1900.0 * i / 100), a2.drive(-955.0 + 1900.0 * i / 100));
+  EXPECT_FALSE(HceAxis::make(loop, {.minor_split_exponent = 0.0}).ok());
 }
 
 // A window offset from the centre, scanned back and forth: the drive is periodic (the minor

@@ -5,5 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/bootstrap.sh >&2
 cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DSPMSCAN_TESTS=OFF -DSPMSCAN_BENCH=ON >/dev/null
-cmake --build build-bench -j"$(nproc)" --target bench_model >&2
+cmake --build build-bench -j"$(nproc)" --target bench_model bench_accuracy >&2
 ./build-bench/bench/bench_model --benchmark_min_time=0.05
+./build-bench/bench/bench_accuracy ../shared/data/piezo-150V-1Hz.csv

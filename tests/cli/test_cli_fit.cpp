@@ -1,9 +1,5 @@
 // test_cli_fit.cpp: `spmscan loop fit` and `spmscan loop compensate` run as a user would.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,10 +9,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "cli_fixture.hpp"
 #include "model/loop.hpp"
 #include "schema/loop_json.hpp"
-
-extern char** environ;
 
 namespace spmscan {
 namespace {
@@ -26,79 +21,17 @@ using nlohmann::json;
 
 constexpr double kPi = std::numbers::pi;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out, err;
-};
+using testing_cli::Outcome;
 
-// A fresh directory per test for inputs and outputs.
-class CliFit : public ::testing::Test {
+// The runner, with helpers of its own.
+class CliFit : public testing_cli::CliFixture {
  protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/spmscan-cli-fit-XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path file(const std::string& name) const { return dir_ / name; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(file(name), std::ios::binary) << text;
-    return file(name);
-  }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
-
-  // Runs spmscan with `args`, stdin from `input`; stdout and stderr go to files.
-  Outcome run(const std::vector<std::string>& args, const std::string& input = "") const {
-    const fs::path in = write("stdin.txt", input), out = file("stdout.txt"),
-                   err = file("stderr.txt");
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 0, in.c_str(), O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<std::string> argv_s = {SPMSCAN_CLI};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s)
-      argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    Outcome r;
-    const int rc = posix_spawn(&pid, SPMSCAN_CLI, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) {
-      ADD_FAILURE() << "posix_spawn " << SPMSCAN_CLI << ": " << rc;
-      return r;
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = read(out);
-    r.err = read(err);
-    return r;
-  }
-
   // Runs a command that must succeed and print one JSON value.
   json run_json(const std::vector<std::string>& args, const std::string& input = "") const {
     const Outcome r = run(args, input);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     return r.exit_code == 0 ? json::parse(r.out) : json::object();
-  }
-
-  // An invalid input: exit 2 and exactly one line on stderr that holds every `part`.
-  void expect_usage_error(const Outcome& r, const std::vector<std::string>& parts) const {
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    ASSERT_FALSE(r.err.empty());
-    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
-    EXPECT_EQ(r.err.rfind("spmscan: ", 0), 0u) << r.err;
-    for (const auto& p : parts)
-      EXPECT_NE(r.err.find(p), std::string::npos) << p << " in " << r.err;
-    EXPECT_TRUE(r.out.empty()) << r.out.substr(0, 200);
   }
 
   // `spmscan loop sample` of a loop, written to a CSV file (header alpha_rad,x,y).
@@ -111,8 +44,6 @@ class CliFit : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return file(name);
   }
-
-  fs::path dir_;
 };
 
 // The measured loop of /work/shared/data (see its README), found from this file's place.

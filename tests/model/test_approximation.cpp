@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "loop_support.hpp"
 #include "model/approximation.hpp"
 #include "model/characteristic.hpp"
 #include "model/loop.hpp"
@@ -16,11 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Loop make(const LoopParams& p) {
-  auto l = Loop::make(p);
-  EXPECT_TRUE(l.ok()) << (l.ok() ? "" : l.error().message());
-  return l.value();
-}
+using testing_model::make;
 
 // y on branch b, which must be in range.
 double branch_y_ok(const Curve& c, Branch b, double x) {

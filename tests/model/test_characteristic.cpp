@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "loop_support.hpp"
 #include "model/characteristic.hpp"
 #include "model/composite.hpp"
 #include "model/loop.hpp"
@@ -14,11 +15,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Loop make(const LoopParams& p) {
-  auto l = Loop::make(p);
-  EXPECT_TRUE(l.ok()) << (l.ok() ? "" : l.error().message());
-  return l.value();
-}
+using testing_model::make;
 
 // Random valid loops of every derived form, fixed seed: m = 1, even n, a = 0, shifts, tilt by
 // rotation, skew and curvature, Bat / Astro, shift (x0, y0).

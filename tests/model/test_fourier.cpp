@@ -8,6 +8,7 @@
 #include <random>
 #include <utility>
 
+#include "loop_support.hpp"
 #include "model/binomial.hpp"
 #include "model/composite.hpp"
 #include "model/fourier.hpp"
@@ -18,11 +19,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Loop make(const LoopParams& p) {
-  auto l = Loop::make(p);
-  EXPECT_TRUE(l.ok()) << (l.ok() ? "" : l.error().message());
-  return l.value();
-}
+using testing_model::make;
 
 // Random valid parameter sets with odd and even n, phase shifts and a shift x0; fixed seed.
 struct RandomLoops {

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "loop_support.hpp"
 #include "model/composite.hpp"
 #include "model/loop.hpp"
 
@@ -13,11 +14,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-Loop make(const LoopParams& p) {
-  auto l = Loop::make(p);
-  EXPECT_TRUE(l.ok()) << (l.ok() ? "" : l.error().message());
-  return l.value();
-}
+using testing_model::make;
 
 // Random valid parameter sets, fixed seed: the property tests below run over these.
 struct RandomLoops {

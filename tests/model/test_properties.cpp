@@ -6,6 +6,7 @@
 #include <numbers>
 #include <random>
 
+#include "loop_support.hpp"
 #include "model/binomial.hpp"
 #include "model/loop.hpp"
 #include "model/properties.hpp"
@@ -16,11 +17,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
-Loop make(const LoopParams& p) {
-  auto l = Loop::make(p);
-  EXPECT_TRUE(l.ok()) << (l.ok() ? "" : l.error().message());
-  return l.value();
-}
+using testing_model::make;
 
 // Random valid parameter sets, fixed seed, for the property tests.
 struct RandomParams {

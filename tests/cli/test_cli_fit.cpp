@@ -9,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "../real_data.hpp"
 #include "cli_fixture.hpp"
 #include "model/loop.hpp"
 #include "schema/loop_json.hpp"
@@ -48,7 +49,7 @@ class CliFit : public testing_cli::CliFixture {
 
 // The measured loop of /work/shared/data (see its README), found from this file's place.
 fs::path real_data() {
-  return fs::path(__FILE__).parent_path() / "../../../shared/data/piezo-150V-1Hz.csv";
+  return testing_data::real_loop_path();
 }
 
 LoopParams params_of(const json& j) {
@@ -239,9 +240,8 @@ TEST_F(CliFit, FitReadsWhitespaceAndCsvWithAnEmptyFirstColumn) {
 // Measured ⟨δ⟩ (2020:90): 0.160 % improved model (m = 1, n = 5), 0.464 % 1995 model (m = n = 1);
 // asserted below 0.20 % and 0.55 %, and the improved model better, as the 2020 paper reports.
 TEST_F(CliFit, FitRealPiezoLoopInAOneSecondWindow) {
+  SPMSCAN_REQUIRE_REAL_DATA();
   const fs::path data = real_data();
-  ASSERT_TRUE(fs::exists(data)) << "the measured loop is missing: expected " << data
-                                << " (see /work/shared/data/README.md)";
   const std::vector<std::string> window = {"loop",  "fit",       data.string(), "--t-col",
                                            "2",     "--t-from",  "3.356",       "--t-to",
                                            "4.356", "--y-scale", "1000"};
@@ -272,8 +272,8 @@ TEST_F(CliFit, FitRealPiezoLoopInAOneSecondWindow) {
 // --plot draws the points and the fitted loop: a PNG of the asked size, and in SVG one dot per
 // measured point (one path of discs: a move-to per point) besides the JSON on stdout.
 TEST_F(CliFit, FitPlotWritesPngAndDrawsEveryPoint) {
+  SPMSCAN_REQUIRE_REAL_DATA();
   const fs::path data = real_data();
-  ASSERT_TRUE(fs::exists(data)) << "the measured loop is missing: expected " << data;
   const fs::path png = file("fit.png");
   const Outcome r =
       run({"loop", "fit", data.string(), "--t-col", "2", "--t-from", "3.356", "--t-to", "4.356",

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "../real_data.hpp"
 #include "fit/fit.hpp"
 #include "model/approximation.hpp"
 #include "model/loop.hpp"
@@ -15,9 +16,8 @@
 namespace spmscan {
 namespace {
 
-// The data file lives outside the repository, beside it: <repo>/../shared/data.
 std::filesystem::path data_path() {
-  return std::filesystem::path(__FILE__).parent_path() / "../../../shared/data/piezo-150V-1Hz.csv";
+  return testing_data::real_loop_path();
 }
 
 struct Measured {
@@ -25,7 +25,7 @@ struct Measured {
 };
 
 // Rows ",t,displacement,voltage" (see ../shared/data/README.md), read once; empty when the file
-// is missing, and every test then fails on it — the real-data checks are never skipped.
+// is missing (SetUp then skips outside CI and fails under CI, saying so).
 const Measured& measured() {
   static const Measured m = [] {
     Measured r;
@@ -60,6 +60,7 @@ Measured slice(const Measured& all, double t0, double t1) {
 class RealLoop : public ::testing::Test {
  protected:
   void SetUp() override {
+    SPMSCAN_REQUIRE_REAL_DATA();
     ASSERT_EQ(measured().t.size(), 50001u)
         << "the measured loop " << data_path()
         << " is missing or incomplete (expected beside the repository, in ../shared/data)";

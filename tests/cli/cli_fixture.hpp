@@ -77,6 +77,21 @@ class CliFixture : public ::testing::Test {
     return r;
   }
 
+  // A PNG file's bytes: the signature, and the width and height of its IHDR (big-endian, at
+  // bytes 16 and 20).
+  static void expect_png(const std::string& b, unsigned width, unsigned height) {
+    ASSERT_GT(b.size(), 24u);
+    EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    auto be32 = [&](std::size_t i) {
+      return (unsigned(static_cast<unsigned char>(b[i])) << 24) |
+             (unsigned(static_cast<unsigned char>(b[i + 1])) << 16) |
+             (unsigned(static_cast<unsigned char>(b[i + 2])) << 8) |
+             unsigned(static_cast<unsigned char>(b[i + 3]));
+    };
+    EXPECT_EQ(be32(16), width);
+    EXPECT_EQ(be32(20), height);
+  }
+
   // An invalid input: exit 2 and exactly one line on stderr that holds every `part`.
   void expect_usage_error(const Outcome& r, const std::vector<std::string>& parts) const {
     EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -285,18 +285,7 @@ TEST_F(Cli, PlotWritesSvgPngAndPdf) {
   r = run({"loop", "plot", "--params", p2.string(), "--out", png.string(), "--width", "800",
            "--height", "500"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string b = read(png);
-  ASSERT_GT(b.size(), 24u);
-  EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  // IHDR: width and height, big-endian, at bytes 16 and 20.
-  auto be32 = [&](std::size_t i) {
-    return (unsigned(static_cast<unsigned char>(b[i])) << 24) |
-           (unsigned(static_cast<unsigned char>(b[i + 1])) << 16) |
-           (unsigned(static_cast<unsigned char>(b[i + 2])) << 8) |
-           unsigned(static_cast<unsigned char>(b[i + 3]));
-  };
-  EXPECT_EQ(be32(16), 800u);
-  EXPECT_EQ(be32(20), 500u);
+  expect_png(read(png), 800u, 500u);
 
   r = run({"loop", "plot", "--out", "-", "--format", "pdf"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

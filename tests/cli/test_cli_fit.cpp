@@ -280,17 +280,7 @@ TEST_F(CliFit, FitPlotWritesPngAndDrawsEveryPoint) {
            "--plot", png.string(), "--width", "900", "--height", "600", "--scale", "2"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(json::parse(r.out).contains("params"));
-  const std::string b = read(png);
-  ASSERT_GT(b.size(), 24u);
-  EXPECT_EQ(b.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  auto be32 = [&](std::size_t i) {
-    return (unsigned(static_cast<unsigned char>(b[i])) << 24) |
-           (unsigned(static_cast<unsigned char>(b[i + 1])) << 16) |
-           (unsigned(static_cast<unsigned char>(b[i + 2])) << 8) |
-           unsigned(static_cast<unsigned char>(b[i + 3]));
-  };
-  EXPECT_EQ(be32(16), 1800u);
-  EXPECT_EQ(be32(20), 1200u);
+  expect_png(read(png), 1800u, 1200u);
 
   const fs::path csv = sample("s.csv", {"--n", "1"}, 321);
   const fs::path svg = file("fit.svg");

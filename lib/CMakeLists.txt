@@ -42,3 +42,8 @@ target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_model Eigen3::Eigen
 file(GLOB SPMSCAN_SCAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scan/*.cpp)
 add_library(spmscan_scan STATIC ${SPMSCAN_SCAN_SOURCES})
 target_link_libraries(spmscan_scan PUBLIC spmscan_model)
+
+# spmscan_rt: wait-free handoffs between the RT thread and the others (atomics only, header-only).
+add_library(spmscan_rt INTERFACE)
+target_include_directories(spmscan_rt INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(spmscan_rt INTERFACE cxx_std_20)

@@ -29,3 +29,8 @@ if(SPMSCAN_CLI_TESTS)
   add_dependencies(test_cli spmscan)
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 endif()
+
+spmscan_test_suite(drivers spmscan_drivers)
+spmscan_test_suite(engine spmscan_engine)
+spmscan_test_suite(rpc spmscan_rpc)
+spmscan_test_suite(service spmscan_service)

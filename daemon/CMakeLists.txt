@@ -1,0 +1,43 @@
+# The daemon's libraries and spmscand. Each library globs its own folder.
+
+# spmscan_daemon_lib(name folders... LINK libs...): a static library of daemon/<folder>/*.cpp.
+function(spmscan_daemon_lib name)
+  cmake_parse_arguments(ARG "" "" "FOLDERS;LINK" ${ARGN})
+  set(sources "")
+  foreach(folder ${ARG_FOLDERS})
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  if(sources)
+    add_library(${name} STATIC ${sources})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARG_LINK})
+  else()  # headers only so far
+    set(${name}_headers_only TRUE PARENT_SCOPE)
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARG_LINK})
+  endif()
+endfunction()
+
+# spmscan_engine: the real-time engine (RT thread, snapshots, pipeline, faults).
+spmscan_daemon_lib(spmscan_engine FOLDERS engine
+                   LINK spmscan_drivers spmscan_hce spmscan_scan spmscan_rt Threads::Threads)
+if(NOT spmscan_engine_headers_only)
+  target_compile_options(spmscan_engine PRIVATE -fno-math-errno)
+endif()
+
+# spmscan_rpc: JSON-RPC 2.0 server on Boost.Asio (Unix socket, optional TCP).
+spmscan_daemon_lib(spmscan_rpc FOLDERS rpc
+                   LINK spmscan_model Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+
+# spmscan_service: config, persistence and the API methods on the engine.
+spmscan_daemon_lib(spmscan_service FOLDERS config api
+                   LINK spmscan_engine spmscan_rpc spmscan_schema spmscan_fit)
+
+# spmscand: the system service (signals, systemd notify, logging, main).
+file(GLOB SPMSCAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(spmscand main.cpp ${SPMSCAND_SOURCES})
+  target_link_libraries(spmscand PRIVATE spmscan_service spdlog::spdlog PkgConfig::SYSTEMD)
+endif()

@@ -1,0 +1,102 @@
+// engine.hpp: the real-time engine — one RT thread rendering trajectory → window → HCE → limits →
+// driver.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "drivers/driver.hpp"
+#include "engine/settings.hpp"
+#include "engine/status.hpp"
+#include "model/result.hpp"
+
+namespace spmscan::engine {
+
+/// What the start-up probe found: whether SCHED_FIFO and mlockall are in force, and if not, the
+/// true reason (the errno text and what to change, e.g. "LimitRTPRIO").
+struct RtReport {
+  bool sched_fifo = false;
+  bool memory_locked = false;
+  std::string sched_reason;   ///< empty when granted
+  std::string memory_reason;  ///< empty when granted
+};
+
+/// Parameters of a vector move (move.to), sample coordinates.
+struct MoveRequest {
+  double x_nm = 0, y_nm = 0;  ///< target
+  double speed_nm_s = 1000;   ///< tip speed
+  double approach_rad = 0;    ///< direction of the final approach
+  double approach_nm = 50;    ///< length of the final approach
+  double settle_s = 0;        ///< hold after arrival for creep to settle
+};
+
+/// A drive range that does not fit the limits, for errors ("X drive reaches 312.4 V, 12.4 V
+/// above max_V 300 V").
+struct RangeCheck {
+  bool ok = true;
+  double min_V[3]{}, max_V[3]{};  ///< compensated drive range per channel over a whole frame
+};
+
+/// The engine. All public methods are called from non-RT threads (the API thread); they never
+/// wait for the RT thread. A rejected call changes nothing.
+class Engine {
+ public:
+  /// Configures the driver (already configured by the caller) into an engine with the given
+  /// setup and initial settings; validates both (errors name the field).
+  static Result<std::unique_ptr<Engine>> make(const EngineSetup& setup, Driver& driver,
+                                              const DriverInfo& info, const Settings& initial);
+  ~Engine();  ///< stops the RT thread (after park) if running
+
+  /// Probes and starts the RT thread: activates the driver, prefaults the stack, asks for
+  /// SCHED_FIFO and mlockall. Fails only when the driver or thread cannot start.
+  Result<RtReport> start();
+  /// Ramps every output to park within the slew limit, stops the thread and deactivates the
+  /// driver; returns when done or after timeout_s.
+  void shutdown(double timeout_s = 5.0);
+
+  /// Validates settings and publishes them as the next snapshot. Refused (changing nothing):
+  /// invalid fields; a frame whose compensated drive leaves the voltage limits (saying by how
+  /// much); a change of the loop parameters while scanning (HCE on/off is cross-faded).
+  Result<std::uint64_t> apply(const Settings& s);
+  /// The settings last accepted by apply().
+  const Settings& settings() const;
+  /// The drive range a settings' frame needs (the check apply() makes).
+  RangeCheck check_range(const Settings& s) const;
+
+  Result<bool> scan_start();   ///< compulsory correction, approach, then frames; refused in fault
+  Result<bool> scan_stop();    ///< finish nothing: ramp to park
+  Result<bool> scan_pause();   ///< hold at the current point, keep the history
+  Result<bool> scan_resume();  ///< continue from the held point
+  Result<bool> move_to(const MoveRequest& m);  ///< vector move; refused while scanning
+  void emergency_stop();                       ///< latch kEmergencyStop: ramp to park, enable off
+  Result<bool> fault_reset();  ///< clear a latched fault once parked; memory is rebuilt at start
+
+  /// The latest status (seqlock copy; never blocks the RT thread).
+  Status status() const;
+  /// True while the RT thread's heartbeat advanced within setup.heartbeat_timeout_s.
+  bool alive() const;
+  /// True once the first RT period completed with the driver active (READY=1).
+  bool ready() const;
+  const RtReport& rt_report() const;
+  const DriverInfo& driver_info() const;
+  const EngineSetup& setup() const;
+
+  /// An event from the RT thread (fault latched, frame completed, state changed), drained by
+  /// the API thread for logging; false when none is pending.
+  struct Event {
+    enum class Kind : std::uint8_t { kStateChanged, kFaultLatched, kFrameDone, kOverrun } kind;
+    State state;
+    Fault fault;
+    std::uint64_t frame;
+    std::uint64_t heartbeat;
+  };
+  bool poll_event(Event* e);
+
+ private:
+  Engine();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace spmscan::engine

@@ -1,0 +1,60 @@
+// settings.hpp: what the API and the config may set on the engine — plain data, not yet validated.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "hce/axis.hpp"
+#include "hce/correction.hpp"
+#include "model/loop_params.hpp"
+#include "scan/drift.hpp"
+#include "scan/trajectory.hpp"
+#include "scan/window.hpp"
+
+namespace spmscan::engine {
+
+/// Fixed for the life of the RT thread (config only; a change needs a restart).
+struct EngineSetup {
+  double sample_rate_hz = 100e3;         ///< output samples per second, 1e3 … 2e5
+  double period_s = 1e-3;                ///< RT wake-up period, 1e-4 … 1e-2 s
+  int lead_periods = 4;                  ///< periods of samples kept ahead in the driver, 1 … 64
+  int rt_priority = 80;                  ///< SCHED_FIFO priority, 1 … 99 (0: do not ask for it)
+  bool lock_memory = true;               ///< mlockall(MCL_CURRENT | MCL_FUTURE) when permitted
+  int cpu = -1;                          ///< CPU to pin the RT thread to, −1 for none
+  std::size_t stack_bytes = 256 * 1024;  ///< RT thread stack, prefaulted, 64 KiB … 8 MiB
+  double heartbeat_timeout_s = 1.0;      ///< RT thread silent this long → watchdog stops (daemon)
+};
+
+/// Per-channel output limits (amplifier input volts, config.voltage_reference says which).
+struct ChannelLimits {
+  double min_V = -300.0;      ///< lowest drive
+  double max_V = 300.0;       ///< highest drive
+  double slew_V_per_s = 1e5;  ///< largest |dV/dt| of the output, > 0
+  double park_V = 0.0;        ///< rest value when idle, stopped and faulted
+};
+
+/// Limits: the config sets the hard ones; the API may only narrow them (limits.set).
+struct Limits {
+  std::array<ChannelLimits, 3> channel{};  ///< X, Y, Z
+  double centre_slew_nm_s = 1e4;           ///< window centre and drift offset changes, nm/s
+  double size_slew_nm_s = 1e4;             ///< window size changes, nm/s
+  double rotation_slew_rad_s = 1.0;        ///< window rotation changes, rad/s
+};
+
+/// Everything a client may tune: frame, mode, window, model, drift, limits. The API thread
+/// validates a whole Settings into a Snapshot before the engine sees it.
+struct Settings {
+  TrajectoryConfig trajectory{};      ///< mode and frame (trajectory.frame.sample_rate_hz is
+                                      ///< overwritten with EngineSetup::sample_rate_hz)
+  WindowConfig window{};              ///< size, centre, rotation, calibration, plane
+  std::array<LoopParams, 2> loops{};  ///< X and Y axis loop (volts → nm)
+  HceOptions hce{};                   ///< minor-loop split exponent
+  bool hce_enabled = true;            ///< compensate (true) or drive the linear gain by/bx
+  UserDriftConfig drift{};            ///< user drift: velocity and/or time table
+  Limits limits{};                    ///< output and slew limits
+  CorrectionParams correction{};      ///< compulsory correction before each scan
+  std::string profile = "default";    ///< name of the model profile in use
+};
+
+}  // namespace spmscan::engine

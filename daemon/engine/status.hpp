@@ -1,0 +1,73 @@
+// status.hpp: the engine's status record — trivially copyable, published by the RT thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "scan/drift.hpp"
+
+namespace spmscan::engine {
+
+/// What the engine is doing.
+enum class State : std::uint8_t {
+  kIdle,        ///< outputs at park, amplifier enable off
+  kCorrecting,  ///< compulsory correction: to the saturation point, hold, memory reset
+  kApproach,    ///< from the saturation point to the frame's first sample, along its branch
+  kScanning,    ///< rendering frames
+  kPaused,      ///< holding the last point, history kept
+  kMoving,      ///< move.to in progress (or settling)
+  kParking,     ///< ramping to park (stop, shutdown)
+  kFault,       ///< latched fault: ramping to park, then parked until fault.reset
+};
+const char* state_name(State s);  ///< "idle", "correcting", …
+
+/// Why a fault latched (fixed texts via fault_text()).
+enum class Fault : std::uint8_t {
+  kNone,
+  kEmergencyStop,    ///< emergency_stop was called
+  kDriverError,      ///< the driver reported kDeviceError
+  kDriverQueueFull,  ///< the driver's I/O queue stayed full
+  kUnderrun,         ///< the output ran dry (the lead was lost)
+  kLimit,            ///< a drive would have left the voltage limits (clamped, then latched)
+  kHceRange,         ///< a target left the compensable range of the loop
+};
+const char* fault_text(Fault f);  ///< "emergency stop", "driver error", …
+
+inline constexpr int kLatencyBins =
+    24;  ///< wake-latency histogram: bin k counts [2^k, 2^(k+1)) µs, bin 0 < 2 µs
+
+/// Time per pipeline stage, the last period and the maximum since start, ns.
+struct StageTimes {
+  std::uint32_t trajectory_ns = 0, window_ns = 0, hce_ns = 0, limits_ns = 0, driver_ns = 0;
+};
+
+/// A complete status record (copied out through a seqlock).
+struct Status {
+  std::uint64_t heartbeat = 0;         ///< RT periods completed
+  std::uint64_t samples = 0;           ///< samples rendered
+  std::uint64_t overruns = 0;          ///< periods missed (skipped, never bursted)
+  std::uint64_t underrun_samples = 0;  ///< samples the output lacked
+  std::uint64_t settings_version = 0;  ///< version of the snapshot in use
+  State state = State::kIdle;
+  Fault fault = Fault::kNone;
+  bool sched_fifo = false;        ///< the RT thread runs SCHED_FIFO
+  bool memory_locked = false;     ///< mlockall is in force
+  bool amplifier_enable = false;  ///< the enable output
+  bool hce_enabled = true;        ///< compensation in use (after the cross-fade)
+  float hce_blend = 1.0f;         ///< cross-fade weight of the compensated drive, 0 … 1
+  std::array<std::uint64_t, kLatencyBins> wake_latency_hist{};  ///< see kLatencyBins
+  std::uint32_t wake_latency_max_us = 0;
+  StageTimes stage_last{}, stage_max{};
+  std::array<double, 3> output_V{};         ///< last X, Y, Z drive
+  double target_x_nm = 0, target_y_nm = 0;  ///< last axis targets
+  double true_x_nm = 0, true_y_nm = 0;      ///< driver's true position (sim) when it has one
+  bool has_true_position = false;
+  std::uint64_t frame = 0;                 ///< frames completed since scan.start
+  std::uint32_t line = 0;                  ///< current line of the frame
+  double frame_progress = 0;               ///< 0 … 1
+  DriftStatus drift{};                     ///< drift components as applied
+  std::uint64_t clamped_samples = 0;       ///< samples the limits stage clamped
+  std::uint64_t slew_limited_samples = 0;  ///< samples the slew stage limited
+};
+
+}  // namespace spmscan::engine

@@ -1,0 +1,6 @@
+# spmscan_drivers: the DAC drivers behind one interface, and the registry that picks them by name.
+file(GLOB SPMSCAN_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(spmscan_drivers STATIC ${SPMSCAN_DRIVER_SOURCES})
+target_include_directories(spmscan_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(spmscan_drivers PUBLIC spmscan_sim spmscan_scan spmscan_rt
+                      nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,0 +1,49 @@
+// point_move.hpp: vector access to a surface point — a move at set speed along a fixed approach.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "model/result.hpp"
+#include "scan/window.hpp"
+
+namespace spmscan {
+
+/// A move of the tip, in sample coordinates (nm), to a target point. The last `approach_nm` of
+/// the path always run along the fixed direction `approach_rad` (e.g. 0: travelling towards +x),
+/// whatever the start, so that every axis arrives on the same hysteresis branch and the
+/// position is repeatable (the approach first overshoots to the approach start when needed).
+/// After arrival the target is held for `settle_s` for creep to settle.
+struct PointMoveConfig {
+  AxisNm from{};                ///< start point, sample coordinates (nm)
+  AxisNm to{};                  ///< target point, sample coordinates (nm)
+  double speed_nm_s = 1000.0;   ///< tip speed along the path, > 0
+  double approach_rad = 0.0;    ///< direction of travel on the final approach
+  double approach_nm = 50.0;    ///< length of the final approach, ≥ 0 (0: straight move)
+  double settle_s = 0.0;        ///< hold at the target after arrival, ≥ 0
+  double sample_rate_hz = 1e5;  ///< output samples per second
+};
+
+/// A validated move: the path is a polyline (start → approach start → target) sampled at
+/// constant speed; fill() is closed-form in the sample index and never allocates.
+class PointMove {
+ public:
+  /// Validates; the error names the offending field.
+  static Result<PointMove> make(const PointMoveConfig& c);
+
+  /// Fills sample-coordinate points from sample index `*index` on, advancing it; returns the
+  /// count written (min of the spans), holding the target after the end of the path.
+  std::size_t fill(std::uint64_t* index, std::span<double> x_nm, std::span<double> y_nm) const;
+
+  std::uint64_t path_samples() const;   ///< samples until arrival at the target
+  std::uint64_t total_samples() const;  ///< samples until the settle time has passed too
+  /// Bounding box of the path (sample coordinates), for the voltage check.
+  AxisBox box() const;
+  const PointMoveConfig& config() const { return cfg_; }  ///< the validated configuration
+
+ private:
+  PointMove() = default;
+  PointMoveConfig cfg_{};
+};
+
+}  // namespace spmscan

@@ -1,0 +1,81 @@
+// trajectory.hpp: every scan mode behind one type — frame coordinates and sample tags, block by
+// block.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <variant>
+
+#include "model/result.hpp"
+#include "scan/raster.hpp"
+
+namespace spmscan {
+
+/// The scan modes of spmscand (`scan.mode.set`).
+enum class ScanMode : std::uint8_t {
+  kRaster,      ///< triangle raster, both directions are image lines (Raster)
+  kRasterIdle,  ///< raster with an idle stroke: forward lines only, a separate faster retrace
+  kCircle,      ///< circular scan (1995:44): u = cos ωt, v = sin ωt, one image line per turn
+  kSpiral,      ///< Archimedean spiral from the centre out, at constant linear or angular speed
+  kCycloid,     ///< cycloid: a circle whose centre advances along u, row by row
+};
+
+/// Stable lower-case name of a mode ("raster", "raster_idle", "circle", "spiral", "cycloid").
+const char* scan_mode_name(ScanMode m);
+/// The mode of a name, false when the name is unknown.
+bool scan_mode_from_name(const char* name, ScanMode* out);
+
+/// Mode-specific settings beside the common frame settings in RasterConfig (pixels per line,
+/// lines, line rate or tip speed, sample rate, backward speed ratio, overscan). Frame
+/// coordinates are the same for every mode: the image spans u, v ∈ [−1, 1].
+struct TrajectoryConfig {
+  ScanMode mode = ScanMode::kRaster;  ///< which generator
+  RasterConfig frame{};               ///< common frame settings; lines, pixels, timing
+  /// raster_idle: retrace speed / forward speed, ≥ 1 (the idle stroke is not imaged).
+  double idle_speed_ratio = 4.0;
+  /// spiral: true for constant linear (tip) speed, false for constant angular speed.
+  bool spiral_constant_linear_speed = true;
+  /// spiral: turns from the centre to the edge (the image radius 1); lines = turns.
+  int spiral_turns = 32;
+  /// cycloid: circle radius in frame units (0 < r ≤ 1); the centre advances along u by
+  /// 2/pixels_per_line per turn and the rows step along v as in the raster.
+  double cycloid_radius = 0.1;
+};
+
+/// Where a generator stands; plain data so that a scan resumes across blocks.
+using TrajectoryState = RasterState;
+
+/// A validated trajectory of any mode. fill() is a closed-form function of the state, so any
+/// split into blocks gives the same output bit for bit; it never allocates.
+class Trajectory {
+ public:
+  /// Validates a configuration of any mode; the error names the offending field
+  /// ("frame.lines", "cycloid_radius", …).
+  static Result<Trajectory> make(const TrajectoryConfig& c);
+
+  /// Fills min(u.size(), v.size(), tag.size()) samples from `s` on, advancing `s`; returns the
+  /// count. Tags use RasterFlag bits (kImage, kForward, kLineStart, kFrameStart, kFrameEnd).
+  std::size_t fill(TrajectoryState& s, std::span<double> u, std::span<double> v,
+                   std::span<RasterTag> tag) const;
+
+  /// Frame coordinates of the first sample of a frame (where a scan must start).
+  void start_point(double* u, double* v) const;
+  /// Samples per frame.
+  std::uint64_t frame_samples() const;
+  /// Largest |u| the trajectory reaches (overscan included) and largest |v|: bounds for
+  /// Window::box and the voltage check.
+  double u_extent() const;
+  double v_extent() const;  ///< see u_extent()
+  /// Progress of state s through its frame, 0 … 1.
+  double progress(const TrajectoryState& s) const;
+
+  const TrajectoryConfig& config() const { return cfg_; }  ///< the validated configuration
+
+ private:
+  Trajectory() = default;
+  TrajectoryConfig cfg_{};
+  // The implementation holds one generator per mode (e.g. std::variant<Raster, …>).
+};
+
+}  // namespace spmscan

@@ -28,10 +28,20 @@ find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
+include(GNUInstallDirs)
+
 add_subdirectory(lib)
 add_subdirectory(drivers)
 add_subdirectory(daemon)
 add_subdirectory(cli)
+add_subdirectory(systemd)
+
+# cmake --install: binaries, unit, default config and the API documentation.
+# systemd's ConfigurationDirectory= is always under /etc, whatever the prefix.
+set(SPMSCAN_CONFIG_DIR "/etc/spmscand" CACHE PATH "Where the default config is installed")
+install(FILES config/spmscand.json DESTINATION ${SPMSCAN_CONFIG_DIR})
+install(FILES docs/api.md docs/loop-schema.md config/api-params.schema.json
+              config/loop-params.schema.json DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(SPMSCAN_TESTS)
   enable_testing()

@@ -15,3 +15,4 @@ add_executable(spmscan
 )
 target_link_libraries(spmscan PRIVATE spmscan_schema spmscan_fit spmscan_hce CLI11::CLI11
                       PkgConfig::CAIRO)
+install(TARGETS spmscan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -40,4 +40,5 @@ file(GLOB SPMSCAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(spmscand main.cpp ${SPMSCAND_SOURCES})
   target_link_libraries(spmscand PRIVATE spmscan_service spdlog::spdlog PkgConfig::SYSTEMD)
+  install(TARGETS spmscand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 #include "model/result.hpp"
@@ -25,7 +26,12 @@ struct PointMoveConfig {
 };
 
 /// A validated move: the path is a polyline (start → approach start → target) sampled at
-/// constant speed; fill() is closed-form in the sample index and never allocates.
+/// constant speed; fill() is closed-form in the sample index and never allocates. With the
+/// approach direction d = (cos, sin)(approach_rad), the approach start is
+/// A = to − approach_nm·d, the path length L = |A − from| + approach_nm, and sample i lies at
+/// arc length s = i·L/n, n = path_samples() = ⌈L·sample_rate_hz/speed_nm_s⌉: on the first leg
+/// at from + (A − from)·s/|A − from|, on the approach at to − d·(L − s), and exactly at `to`
+/// from sample n on. A start already on the approach line behind A makes the legs one line.
 class PointMove {
  public:
   /// Validates; the error names the offending field.
@@ -44,6 +50,10 @@ class PointMove {
  private:
   PointMove() = default;
   PointMoveConfig cfg_{};
+  AxisNm dir_{};                                                 // d, the unit approach direction
+  AxisNm approach_start_{};                                      // A
+  double first_leg_nm_ = 0.0, length_nm_ = 0.0, step_nm_ = 0.0;  // |A − from|, L, L/n
+  std::uint64_t path_samples_ = 0, total_samples_ = 0;
 };
 
 }  // namespace spmscan

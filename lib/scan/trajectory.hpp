@@ -5,10 +5,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <variant>
 
 #include "model/result.hpp"
+#include "scan/circle.hpp"
+#include "scan/cycloid.hpp"
 #include "scan/raster.hpp"
+#include "scan/raster_idle.hpp"
+#include "scan/raster_mode.hpp"
+#include "scan/spiral.hpp"
 
 namespace spmscan {
 
@@ -69,13 +75,17 @@ class Trajectory {
   double v_extent() const;  ///< see u_extent()
   /// Progress of state s through its frame, 0 … 1.
   double progress(const TrajectoryState& s) const;
+  /// Bound of max(|Δu|, |Δv|) between consecutive samples, frame units, across line and frame
+  /// boundaries too: the fastest the trajectory moves, per sample.
+  double max_step() const;
 
   const TrajectoryConfig& config() const { return cfg_; }  ///< the validated configuration
 
  private:
-  Trajectory() = default;
+  using Generator = std::variant<RasterMode, RasterIdle, Circle, Spiral, Cycloid>;
+  Trajectory(const TrajectoryConfig& c, Generator g) : cfg_(c), gen_(std::move(g)) {}
   TrajectoryConfig cfg_{};
-  // The implementation holds one generator per mode (e.g. std::variant<Raster, …>).
+  Generator gen_;  // the mode's generator, one alternative per ScanMode
 };
 
 }  // namespace spmscan

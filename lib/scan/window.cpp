@@ -61,6 +61,10 @@ Result<Window> Window::make(const WindowConfig& c) {
   const double hx = 0.5 * c.size_x_nm, hy = 0.5 * c.size_y_nm;
   // Frame → sample: p = centre + [cs·hx, −sn·hy; sn·hx, cs·hy]·(u, v).
   const double rxx = cs * hx, rxy = -sn * hy, ryx = sn * hx, ryy = cs * hy;
+  w.rxx_ = rxx;
+  w.rxy_ = rxy;
+  w.ryx_ = ryx;
+  w.ryy_ = ryy;
   w.axx_ = m[0] * rxx + m[1] * ryx;
   w.axy_ = m[0] * rxy + m[1] * ryy;
   w.ayx_ = m[2] * rxx + m[3] * ryx;
@@ -98,9 +102,13 @@ void Window::plane(std::span<const double> u, std::span<const double> v,
 }
 
 AxisBox Window::box(double u_extent) const {
+  return box(u_extent, 1.0);
+}
+
+AxisBox Window::box(double u_extent, double v_extent) const {
   AxisBox b{INFINITY, -INFINITY, INFINITY, -INFINITY};
   for (double u : {-u_extent, u_extent}) {
-    for (double v : {-1.0, 1.0}) {
+    for (double v : {-v_extent, v_extent}) {
       const AxisNm t = at(u, v);
       b.x_min = std::min(b.x_min, t.x);
       b.x_max = std::max(b.x_max, t.x);
@@ -109,6 +117,24 @@ AxisBox Window::box(double u_extent) const {
     }
   }
   return b;
+}
+
+AxisNm Window::sample_at(double u, double v) const {
+  return {cfg_.centre_x_nm + rxx_ * u + rxy_ * v, cfg_.centre_y_nm + ryx_ * u + ryy_ * v};
+}
+
+AxisNm Window::axis_at_sample(AxisNm p) const {
+  const auto& m = cfg_.calibration;
+  return {m[0] * p.x + m[1] * p.y, m[2] * p.x + m[3] * p.y};
+}
+
+bool Window::frame_of_sample(AxisNm p, double* u, double* v) const {
+  // R is a rotation times diag(size_x/2, size_y/2): its inverse is diag(2/size)·Rᵀ.
+  const double dx = p.x - cfg_.centre_x_nm, dy = p.y - cfg_.centre_y_nm;
+  const double hx = 0.5 * cfg_.size_x_nm, hy = 0.5 * cfg_.size_y_nm;
+  *u = (rxx_ * dx + ryx_ * dy) / (hx * hx);
+  *v = (rxy_ * dx + ryy_ * dy) / (hy * hy);
+  return std::abs(*u) <= 1.0 && std::abs(*v) <= 1.0;
 }
 
 }  // namespace spmscan

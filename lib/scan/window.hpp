@@ -61,6 +61,18 @@ class Window {
   void plane(std::span<const double> u, std::span<const double> v, std::span<double> z) const;
   /// Range of the targets over the frame region [−u_extent, u_extent] × [−1, 1], without drift.
   AxisBox box(double u_extent) const;
+  /// Range of the targets over [−u_extent, u_extent] × [−v_extent, v_extent], without drift:
+  /// for trajectories whose excursions leave the image along v too (Trajectory::v_extent()).
+  AxisBox box(double u_extent, double v_extent) const;
+  /// Orthogonal sample coordinates of a frame point (nm): centre + R·(u·size_x/2, v·size_y/2),
+  /// before the calibration.
+  AxisNm sample_at(double u, double v) const;
+  /// Axis targets of a sample point: calibration·p, without drift (at(u, v) =
+  /// axis_at_sample(sample_at(u, v)) up to rounding).
+  AxisNm axis_at_sample(AxisNm p) const;
+  /// Frame coordinates of a sample point, the inverse of sample_at(); writes *u and *v and
+  /// returns true when the point lies inside the image, |u| ≤ 1 and |v| ≤ 1.
+  bool frame_of_sample(AxisNm p, double* u, double* v) const;
 
   const WindowConfig& config() const { return cfg_; }  ///< the validated configuration
 
@@ -69,6 +81,7 @@ class Window {
   WindowConfig cfg_{};
   double axx_ = 0, axy_ = 0, ayx_ = 0, ayy_ = 0, bx_ = 0, by_ = 0;  // t = A·(u, v) + b
   double gu_ = 0, gv_ = 0, g0_ = 0;                                 // z = gu·u + gv·v + g0
+  double rxx_ = 0, rxy_ = 0, ryx_ = 0, ryy_ = 0;                    // p = R·(u, v) + centre
 };
 
 }  // namespace spmscan

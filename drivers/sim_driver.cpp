@@ -1,0 +1,105 @@
+// sim_driver.cpp: the sim driver's options, its piezo axes and the record of their true motion.
+#include "drivers/sim_driver.hpp"
+
+namespace spmscan {
+namespace {
+
+const std::string kPiezoPath = std::string(driver_options::kRoot) + ".piezo";
+
+}  // namespace
+
+SimDriver::SimDriver() : EmulatedDac("sim", {"record_path", "queue_samples", "piezo"}, true) {}
+
+driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
+                                                  const driver_options::OutputOptions& shared,
+                                                  double sample_rate_hz) {
+  using driver_options::kRoot;
+  std::string record_path;
+  if (auto e = driver_options::read_string(options, "record_path", kRoot, &record_path)) return e;
+  if (!record_path.empty())
+    if (auto e = driver_options::check_file_path(std::string(kRoot) + ".record_path", record_path))
+      return e;
+  std::size_t queue = 0;
+  if (auto e = driver_options::read_queue_samples(options, shared.fifo_samples, &queue)) return e;
+
+  const nlohmann::json none;
+  const nlohmann::json& piezo =
+      options.is_object() && options.contains("piezo") ? options.at("piezo") : none;
+  static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics"};
+  if (auto e = driver_options::check_object(piezo, kPiezoPath, kPiezoKeys)) return e;
+  bool creep = false, drift = false, mechanics = true;
+  if (auto e = driver_options::read_bool(piezo, "creep", kPiezoPath, &creep)) return e;
+  if (auto e = driver_options::read_bool(piezo, "drift", kPiezoPath, &drift)) return e;
+  if (auto e = driver_options::read_bool(piezo, "mechanics", kPiezoPath, &mechanics)) return e;
+
+  PiezoConfig c;
+  c.sample_rate_Hz = sample_rate_hz;
+  c.creep.enabled = creep;
+  c.drift.enabled = drift;
+  c.noise.enabled = false;  // sensor noise only: the true displacement is noise-free
+  if (!mechanics) c.mechanics.order = 0;
+  auto x = SimPiezo::make(c);
+  if (!x) {
+    ParamError e = x.error();
+    e.field = kPiezoPath + "." + e.field;
+    return e;
+  }
+
+  // Everything is valid: only now does the driver change.
+  piezo_ = c;
+  y_.emplace(x.value());  // the same axis, at rest in the same state
+  x_.emplace(std::move(x.value()));
+  true_x_.assign(shared.fifo_samples, 0.0);
+  true_y_.assign(shared.fifo_samples, 0.0);
+  record_path_ = record_path;
+  queue_ = record_path.empty() ? nullptr : std::make_unique<IoQueue>(queue);
+  return std::nullopt;
+}
+
+DriverCode SimDriver::open(std::string* error) {
+  if (queue_) {
+    const record_format::Header h{piezo_.sample_rate_Hz, record_format::kHasTruePosition};
+    auto sink = open_record_file(record_path_, RecordFormat::kBinary, h, error);
+    if (!sink) return DriverCode::kDeviceError;
+    queue_->start(std::move(sink));
+  }
+  x_->reset(0);
+  y_->reset(0);
+  position_.store({x_->true_displacement(), y_->true_displacement()});
+  return DriverCode::kOk;
+}
+
+DriverCode SimDriver::output(const OutputBlock& block, std::size_t n) noexcept {
+  // Refuse before stepping: a refused block must leave the physics untouched.
+  if (queue_) {
+    if (queue_->failed()) return DriverCode::kDeviceError;
+    if (queue_->free_space() < n) return DriverCode::kQueueFull;
+  }
+  const std::span<double> tx(true_x_.data(), n), ty(true_y_.data(), n);
+  x_->step_block(block.volts[0], tx);
+  y_->step_block(block.volts[1], ty);
+  position_.store({tx[n - 1], ty[n - 1]});
+  return queue_ ? queue_->try_submit(block, tx, ty) : DriverCode::kOk;
+}
+
+DriverCode SimDriver::close(std::string* error) {
+  if (!queue_) return DriverCode::kOk;
+  const DriverCode c = queue_->stop();
+  if (c != DriverCode::kOk) *error = queue_->last_error();
+  return c;
+}
+
+std::string SimDriver::device_error() const {
+  return queue_ ? queue_->last_error() : std::string();
+}
+
+bool SimDriver::true_position(double* x_nm, double* y_nm) const noexcept {
+  Position p;
+  while (!position_.try_load(&p)) {
+  }
+  *x_nm = p.x_nm;
+  *y_nm = p.y_nm;
+  return true;
+}
+
+}  // namespace spmscan

@@ -1,0 +1,128 @@
+// sim_driver_test.cpp: the sim driver's record is the physics — a separate SimPiezo fed the
+// same volts gives the recorded true displacement bit for bit.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "blocks.hpp"
+#include "drivers/record_file.hpp"
+#include "drivers/sim_driver.hpp"
+
+namespace spmscan {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kRate = 1e5;
+
+TEST(SimDriver, DefaultsAreCreepDriftAndNoiseOffMechanicsOn) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json::object(), kRate).ok());
+  const PiezoConfig& c = d.piezo_config();
+  EXPECT_EQ(c.sample_rate_Hz, kRate);
+  EXPECT_FALSE(c.creep.enabled);
+  EXPECT_FALSE(c.drift.enabled);
+  EXPECT_FALSE(c.noise.enabled);
+  EXPECT_EQ(c.mechanics.order, PiezoConfig{}.mechanics.order);
+  EXPECT_EQ(c.hysteresis.y_sat_nm, PiezoConfig{}.hysteresis.y_sat_nm);
+  ASSERT_TRUE(
+      d.configure(json{{"piezo", {{"creep", true}, {"drift", true}, {"mechanics", false}}}}, kRate)
+          .ok());
+  EXPECT_TRUE(d.piezo_config().creep.enabled);
+  EXPECT_TRUE(d.piezo_config().drift.enabled);
+  EXPECT_EQ(d.piezo_config().mechanics.order, 0);
+}
+
+// Runs blocks through a recording sim driver and replays the record's volts through fresh
+// axes built from the same configuration, reset the same way.
+void check_record_is_the_physics(const json& piezo) {
+  test::TempDir dir;
+  const std::string path = dir.file("sim.rec");
+  SimDriver d;
+  const auto info =
+      d.configure(json{{"record_path", path}, {"fifo_samples", 1 << 16}, {"piezo", piezo}}, kRate);
+  ASSERT_TRUE(info.ok()) << info.error().message();
+  ASSERT_EQ(d.activate(), DriverCode::kOk) << d.last_error();
+  constexpr int kBlocks = 30;
+  constexpr std::size_t kN = 700;  // not a divisor of the 400-sample triangle
+  for (int k = 0; k < kBlocks; ++k) {
+    test::BlockData b(k * kN, kN, kRate, 280.0);
+    const DriverCode c = d.write(b.block);
+    ASSERT_TRUE(c == DriverCode::kOk || c == DriverCode::kUnderrun) << driver_code_text(c);
+  }
+  double px = 0, py = 0;
+  ASSERT_TRUE(d.true_position(&px, &py));
+  ASSERT_EQ(d.deactivate(), DriverCode::kOk) << d.last_error();
+
+  const RecordFile f = read_record_file(path);
+  EXPECT_EQ(f.sample_rate_hz, kRate);
+  EXPECT_TRUE(f.has_true_position);
+  ASSERT_EQ(f.records.size(), kBlocks * kN);
+  auto x = SimPiezo::make(d.piezo_config());
+  auto y = SimPiezo::make(d.piezo_config());
+  ASSERT_TRUE(x.ok() && y.ok());
+  x.value().reset(0);
+  y.value().reset(0);
+  double span_lo = 0, span_hi = 0;
+  for (std::size_t i = 0; i < f.records.size(); ++i) {
+    const Record& r = f.records[i];
+    ASSERT_EQ(r.sample, i);
+    ASSERT_EQ(r.true_x_nm, x.value().step(r.x_V)) << "sample " << i;
+    ASSERT_EQ(r.true_y_nm, y.value().step(r.y_V)) << "sample " << i;
+    span_lo = std::min(span_lo, r.true_x_nm);
+    span_hi = std::max(span_hi, r.true_x_nm);
+  }
+  EXPECT_EQ(px, f.records.back().true_x_nm);
+  EXPECT_EQ(py, f.records.back().true_y_nm);
+  // ±280 V moves the default axis by several hundred nm each way: the physics did run.
+  EXPECT_LT(span_lo, -500.0);
+  EXPECT_GT(span_hi, 500.0);
+}
+
+TEST(SimDriver, RecordedTrueDisplacementIsWhatASeparatePiezoGives) {
+  check_record_is_the_physics(json::object());
+}
+
+TEST(SimDriver, RecordIsThePhysicsWithCreepAndDriftToo) {
+  check_record_is_the_physics(json{{"creep", true}, {"drift", true}});
+}
+
+TEST(SimDriver, WithoutARecordTheTruePositionStillFollows) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"fifo_samples", 1 << 16}}, kRate).ok());
+  ASSERT_EQ(d.activate(), DriverCode::kOk);
+  double x = 1, y = 1;
+  ASSERT_TRUE(d.true_position(&x, &y));
+  EXPECT_NEAR(x, 0.0, 5.0);  // demagnetized at 0 V: ≈ 0 nm of a ±955 nm range
+  test::BlockData b(0, 100, kRate, 280.0);
+  ASSERT_NE(d.write(b.block), DriverCode::kNotActive);
+  auto ref = SimPiezo::make(d.piezo_config());
+  ASSERT_TRUE(ref.ok());
+  ref.value().reset(0);
+  double want = 0;
+  for (double v : b.volts[0])
+    want = ref.value().step(v);
+  ASSERT_TRUE(d.true_position(&x, &y));
+  EXPECT_EQ(x, want);
+  EXPECT_EQ(d.deactivate(), DriverCode::kOk);
+}
+
+// A block the FIFO refuses must not move the piezo.
+TEST(SimDriver, ARefusedBlockLeavesThePhysicsUntouched) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"fifo_samples", 100}}, 1.0).ok());  // 1 S/s: nothing drains
+  ASSERT_EQ(d.activate(), DriverCode::kOk);
+  test::BlockData a(0, 80, 1.0, 280.0);
+  ASSERT_EQ(d.write(a.block), DriverCode::kOk);
+  double x0, y0, x1, y1;
+  ASSERT_TRUE(d.true_position(&x0, &y0));
+  test::BlockData b(80, 80, 1.0, 280.0);
+  EXPECT_EQ(d.write(b.block), DriverCode::kQueueFull);
+  ASSERT_TRUE(d.true_position(&x1, &y1));
+  EXPECT_EQ(x0, x1);
+  EXPECT_EQ(y0, y1);
+  EXPECT_EQ(d.deactivate(), DriverCode::kOk);
+}
+
+}  // namespace
+}  // namespace spmscan

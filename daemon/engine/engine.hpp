@@ -7,6 +7,7 @@
 #include <string>
 
 #include "drivers/driver.hpp"
+#include "engine/pipeline.hpp"
 #include "engine/settings.hpp"
 #include "engine/status.hpp"
 #include "model/result.hpp"
@@ -31,12 +32,9 @@ struct MoveRequest {
   double settle_s = 0;        ///< hold after arrival for creep to settle
 };
 
-/// A drive range that does not fit the limits, for errors ("X drive reaches 312.4 V, 12.4 V
-/// above max_V 300 V").
-struct RangeCheck {
-  bool ok = true;
-  double min_V[3]{}, max_V[3]{};  ///< compensated drive range per channel over a whole frame
-};
+/// True for the errors of apply() that say a frame does not fit the drive or compensable range
+/// (field "frame"; the rpc code kRange), false for an invalid field.
+bool is_range_error(const ParamError& e);
 
 /// The engine. All public methods are called from non-RT threads (the API thread); they never
 /// wait for the RT thread. A rejected call changes nothing.
@@ -44,6 +42,11 @@ class Engine {
  public:
   /// Configures the driver (already configured by the caller) into an engine with the given
   /// setup and initial settings; validates both (errors name the field).
+  /// `hard` are the config's limits, which Settings::limits may only narrow.
+  static Result<std::unique_ptr<Engine>> make(const EngineSetup& setup, Driver& driver,
+                                              const DriverInfo& info, const Settings& initial,
+                                              const Limits& hard);
+  /// make() with the initial settings' limits as the hard ones.
   static Result<std::unique_ptr<Engine>> make(const EngineSetup& setup, Driver& driver,
                                               const DriverInfo& info, const Settings& initial);
   ~Engine();  ///< stops the RT thread (after park) if running
@@ -59,6 +62,10 @@ class Engine {
   /// invalid fields; a frame whose compensated drive leaves the voltage limits (saying by how
   /// much); a change of the loop parameters while scanning (HCE on/off is cross-faded).
   Result<std::uint64_t> apply(const Settings& s);
+  /// apply() with new hard limits (config reload): both change together or neither does.
+  Result<std::uint64_t> apply(const Settings& s, const Limits& hard);
+  /// The hard limits in force.
+  const Limits& hard_limits() const;
   /// The settings last accepted by apply().
   const Settings& settings() const;
   /// The drive range a settings' frame needs (the check apply() makes).
@@ -78,19 +85,20 @@ class Engine {
   bool alive() const;
   /// True once the first RT period completed with the driver active (READY=1).
   bool ready() const;
-  const RtReport& rt_report() const;
-  const DriverInfo& driver_info() const;
-  const EngineSetup& setup() const;
+  const RtReport& rt_report() const;      ///< what start() found
+  const DriverInfo& driver_info() const;  ///< the driver's declaration
+  const EngineSetup& setup() const;       ///< the fixed setup
 
-  /// An event from the RT thread (fault latched, frame completed, state changed), drained by
-  /// the API thread for logging; false when none is pending.
+  /// One RT event for the API thread's log.
   struct Event {
     enum class Kind : std::uint8_t { kStateChanged, kFaultLatched, kFrameDone, kOverrun } kind;
-    State state;
-    Fault fault;
-    std::uint64_t frame;
-    std::uint64_t heartbeat;
+    State state;              ///< the state after the event
+    Fault fault;              ///< the latched fault (kNone when none)
+    std::uint64_t frame;      ///< frames completed since scan.start
+    std::uint64_t heartbeat;  ///< RT period of the event
   };
+  /// An event from the RT thread (fault latched, frame completed, state changed), drained by
+  /// the API thread for logging; false when none is pending.
   bool poll_event(Event* e);
 
  private:

@@ -24,6 +24,7 @@ struct EngineSetup {
   int cpu = -1;                          ///< CPU to pin the RT thread to, −1 for none
   std::size_t stack_bytes = 256 * 1024;  ///< RT thread stack, prefaulted, 64 KiB … 8 MiB
   double heartbeat_timeout_s = 1.0;      ///< RT thread silent this long → watchdog stops (daemon)
+  double underrun_fault_s = 0.1;  ///< output dry this long while it moves → kUnderrun, 1e-4 … 10 s
 };
 
 /// Per-channel output limits (amplifier input volts, config.voltage_reference says which).
@@ -54,6 +55,8 @@ struct Settings {
   UserDriftConfig drift{};            ///< user drift: velocity and/or time table
   Limits limits{};                    ///< output and slew limits
   CorrectionParams correction{};      ///< compulsory correction before each scan
+                                      ///< (correction.sample_rate_hz = the engine's rate)
+  double z_volts_per_nm = 1.0;        ///< Z drive per nm of the plane term (−1000 … 1000)
   std::string profile = "default";    ///< name of the model profile in use
 };
 

@@ -68,6 +68,11 @@ struct Status {
   DriftStatus drift{};                     ///< drift components as applied
   std::uint64_t clamped_samples = 0;       ///< samples the limits stage clamped
   std::uint64_t slew_limited_samples = 0;  ///< samples the slew stage limited
+  bool parked = true;                      ///< every output is at its park value
+  bool memory_valid = false;               ///< the HCE memory is known (false after park or fault)
+  bool resumable = false;                  ///< paused within a scan (scan.resume continues it)
+  std::uint64_t commands_done = 0;         ///< commands the RT thread has taken (done or refused)
+  std::uint64_t commands_refused = 0;      ///< of those, refused by the state they met
 };
 
 }  // namespace spmscan::engine

@@ -1,0 +1,508 @@
+// engine.cpp: the engine's API-thread side (validation, snapshots, commands) and its RT loop
+// (clock, lead, overruns, driver, status).
+#include "engine/engine.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "engine/renderer.hpp"
+#include "engine/rt_thread.hpp"
+#include "engine/snapshot.hpp"
+#include "model/param_check.hpp"
+#include "rt/seqlock.hpp"
+#include "rt/spsc_ring.hpp"
+#include "rt/triple_buffer.hpp"
+#include "scan/point_move.hpp"
+
+namespace spmscan::engine {
+namespace {
+
+using check::bad;
+using check::within;
+
+constexpr std::size_t kCommandRing = 64;
+constexpr std::size_t kEventRing = 1024;
+constexpr std::size_t kCommandsPerPeriod = 16;
+
+std::int64_t mono_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void add_ns(timespec* t, std::int64_t ns) {
+  const std::int64_t total = t->tv_nsec + ns;
+  t->tv_sec += total / 1000000000;
+  t->tv_nsec = total % 1000000000;
+}
+
+std::int64_t ts_ns(const timespec& t) {
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
+}
+
+Result<bool> check_setup(const EngineSetup& s, const DriverInfo& info) {
+  if (!within(s.sample_rate_hz, 1e3, 2e5))
+    return bad("sample_rate_hz", s.sample_rate_hz, "1000 … 200000 Hz");
+  if (s.sample_rate_hz > info.max_update_rate_hz) {
+    return bad("sample_rate_hz", s.sample_rate_hz,
+               "≤ " + check::num(info.max_update_rate_hz) + " Hz (the " + info.name +
+                   " driver's maximum update rate)");
+  }
+  if (!within(s.period_s, 1e-4, 1e-2)) return bad("period_s", s.period_s, "1e-4 … 1e-2 s");
+  if (s.sample_rate_hz * s.period_s < 1.0) {
+    return bad("period_s", s.period_s, "≥ 1/sample_rate_hz",
+               "a period renders at least one sample");
+  }
+  if (s.lead_periods < 1 || s.lead_periods > 64)
+    return ParamError{"lead_periods", std::to_string(s.lead_periods), "1 … 64", {}};
+  if (s.rt_priority < 0 || s.rt_priority > 99)
+    return ParamError{"rt_priority", std::to_string(s.rt_priority), "0 … 99 (0: SCHED_OTHER)", {}};
+  if (s.cpu < -1 || s.cpu >= CPU_SETSIZE)
+    return ParamError{"cpu", std::to_string(s.cpu), "−1 (none) or a CPU number", {}};
+  if (s.stack_bytes < 64 * 1024 || s.stack_bytes > 8 * 1024 * 1024)
+    return ParamError{"stack_bytes", std::to_string(s.stack_bytes), "65536 … 8388608", {}};
+  if (!within(s.heartbeat_timeout_s, 1e-2, 60.0))
+    return bad("heartbeat_timeout_s", s.heartbeat_timeout_s, "0.01 … 60 s");
+  if (!within(s.underrun_fault_s, 1e-4, 10.0))
+    return bad("underrun_fault_s", s.underrun_fault_s, "1e-4 … 10 s");
+  return true;
+}
+
+bool scan_busy(State s) {
+  return s == State::kCorrecting || s == State::kApproach || s == State::kScanning ||
+         s == State::kPaused || s == State::kMoving;
+}
+
+ParamError state_error(State s, const char* allowed, std::string reason) {
+  return ParamError{"state", state_name(s), allowed, std::move(reason)};
+}
+
+}  // namespace
+
+bool is_range_error(const ParamError& e) {
+  return e.field == "frame";
+}
+
+struct Engine::Impl {
+  Impl(const EngineSetup& st, Driver& d, const DriverInfo& i, const Limits& h, Snapshot first)
+      : setup(st), driver(d), info(i), hard(h), settings(first.settings), snaps(first) {}
+
+  void loop();
+  State effective_state(const Status& s) const;
+  Result<bool> send(const Command& c, State expect);
+  Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
+
+  EngineSetup setup;
+  Driver& driver;
+  DriverInfo info;
+  Limits hard;
+  Settings settings;
+  std::uint64_t version = 1, drift_generation = 0, loops_generation = 0;
+  std::mutex api_mu;  // serializes apply() callers (non-RT threads only)
+
+  rt::TripleBuffer<Snapshot> snaps;
+  rt::SpscRing<Command> commands{kCommandRing};
+  std::mutex command_mu;  // serializes the ring's producers (non-RT threads only)
+  std::uint64_t commands_sent = 0;
+  State expected = State::kIdle;
+  std::atomic<bool> estop{false};
+  rt::SpscRing<Event> events{kEventRing};
+  rt::Seqlock<Status> status;
+  std::unique_ptr<Renderer> renderer;
+
+  std::size_t lead = 0, fifo = 0;
+  pthread_t thread{};
+  bool running = false, locked = false;
+  std::atomic<bool> quit{false}, is_ready{false};
+  RtReport report;
+  mutable std::mutex alive_mu;
+  mutable std::uint64_t seen_heartbeat = 0;
+  mutable std::int64_t seen_at_ns = 0;
+};
+
+void Engine::Impl::loop() {
+  rt_thread_begin(setup.stack_bytes);
+  Renderer& r = *renderer;
+  Status& st = r.status();
+  int policy = 0;
+  sched_param sp{};
+  st.sched_fifo = pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO;
+  st.memory_locked = report.memory_locked;
+  const std::int64_t period_ns = std::llround(setup.period_s * 1e9);
+  const double fs = setup.sample_rate_hz;
+  const auto fault_samples = static_cast<std::uint64_t>(std::ceil(setup.underrun_fault_s * fs));
+  std::int64_t written_at = 0;
+  std::uint32_t queued_after = 0;
+  timespec next;
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!quit.load(std::memory_order_acquire)) {
+    add_ns(&next, period_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
+    const std::int64_t now = mono_ns();
+    const std::int64_t late = std::max<std::int64_t>(0, now - ts_ns(next));
+    const auto late_us = static_cast<std::uint64_t>(late / 1000);
+    int bin = 0;
+    while (bin + 1 < kLatencyBins && (late_us >> (bin + 1)) != 0)
+      ++bin;
+    ++st.wake_latency_hist[bin];
+    st.wake_latency_max_us =
+        std::max<std::uint32_t>(st.wake_latency_max_us, static_cast<std::uint32_t>(late_us));
+    if (late >= period_ns) {  // skip the missed periods: the next deadline lies ahead
+      const std::int64_t missed = late / period_ns;
+      st.overruns += static_cast<std::uint64_t>(missed);
+      add_ns(&next, missed * period_ns);
+      events.try_push({Event::Kind::kOverrun, r.state(), st.fault, st.frame, st.heartbeat});
+    }
+
+    if (estop.exchange(false, std::memory_order_acq_rel)) r.fault(Fault::kEmergencyStop);
+    if (snaps.update()) r.use(snaps.read());
+    Command c;
+    for (std::size_t k = 0; k < kCommandsPerPeriod && commands.try_pop(c); ++k) {
+      if (!r.command(c)) ++st.commands_refused;
+      ++st.commands_done;
+    }
+
+    // Samples the output lacked: the time since the last write minus what it left queued,
+    // judged when the driver is found dry and when it says so (kUnderrun).
+    auto account_lost = [&](std::int64_t t) {
+      if (written_at == 0) return;
+      const double lost = std::floor(static_cast<double>(t - written_at) * 1e-9 * fs -
+                                     static_cast<double>(queued_after));
+      if (lost >= 1.0) r.output_lost(static_cast<std::uint64_t>(lost), fault_samples);
+      written_at = t;
+      queued_after = 0;
+    };
+    const std::uint32_t queued = driver.queued_samples();
+    if (queued == 0) account_lost(now);
+    std::size_t want = lead > queued ? lead - queued : 0;
+    if (fifo > 0) want = std::min<std::size_t>(want, fifo > queued ? fifo - queued : 0);
+    OutputBlock block;
+    const std::size_t n = r.render(want, &block);
+    const std::int64_t t0 = mono_ns();
+    const DriverCode code = n > 0 ? driver.write(block) : DriverCode::kOk;
+    const std::int64_t t1 = mono_ns();
+    const auto d = static_cast<std::uint32_t>(std::min<std::int64_t>(t1 - t0, 0xFFFFFFFF));
+    st.stage_last.driver_ns = d;
+    st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
+    if (code == DriverCode::kUnderrun) account_lost(t1);
+    r.driver_result(code, setup.lead_periods);
+    if (n > 0) {
+      written_at = t1;
+      queued_after = driver.queued_samples();
+    }
+    st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
+    st.state = r.state();
+    ++st.heartbeat;
+    status.store(st);
+    for (const Event& e : r.events())
+      events.try_push(e);  // a full ring drops the event: the RT thread never waits
+    r.clear_events();
+    is_ready.store(true, std::memory_order_release);
+  }
+}
+
+State Engine::Impl::effective_state(const Status& s) const {
+  if (estop.load(std::memory_order_acquire)) return State::kFault;
+  return s.commands_done < commands_sent ? expected : s.state;
+}
+
+Result<bool> Engine::Impl::send(const Command& c, State expect) {
+  if (!commands.try_push(c)) {
+    return ParamError{"command", "queue full", "a free slot in the engine's command queue",
+                      "the RT thread is not taking commands (is it running?)"};
+  }
+  ++commands_sent;
+  expected = expect;
+  return true;
+}
+
+Engine::Engine() = default;
+Engine::~Engine() {
+  shutdown();
+}
+
+Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& driver,
+                                             const DriverInfo& info, const Settings& initial) {
+  return make(setup, driver, info, initial, initial.limits);
+}
+
+Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& driver,
+                                             const DriverInfo& info, const Settings& initial,
+                                             const Limits& hard) {
+  if (auto r = check_setup(setup, info); !r) return r.error();
+  // The hard limits themselves must be coherent (each within itself).
+  if (auto r = check_limits(hard, hard); !r) return r.error();
+  auto snap = make_snapshot(initial, setup, hard);
+  if (!snap) return snap.error();
+  if (auto r = check_frame_range(snap.value(), {}); !r) return r.error();
+  snap.value().version = 1;
+  std::unique_ptr<Engine> e(new Engine());
+  e->impl_ = std::make_unique<Impl>(setup, driver, info, hard, snap.value());
+  Impl& m = *e->impl_;
+  const auto spp = static_cast<std::size_t>(std::llround(setup.sample_rate_hz * setup.period_s));
+  m.lead = spp * static_cast<std::size_t>(setup.lead_periods);
+  m.fifo = info.fifo_samples;
+  if (m.fifo > 0) m.lead = std::min(m.lead, m.fifo);
+  m.renderer = std::make_unique<Renderer>(setup, m.snaps.read(), m.lead);
+  m.status.store(m.renderer->status());
+  return e;
+}
+
+Result<RtReport> Engine::start() {
+  Impl& m = *impl_;
+  if (m.running) return m.report;
+  const DriverCode c = m.driver.activate();
+  if (c != DriverCode::kOk) {
+    return ParamError{"driver", driver_code_text(c), "a driver that activates",
+                      m.driver.last_error()};
+  }
+  m.report = RtReport{};
+  if (m.setup.lock_memory) {
+    m.locked = lock_memory(&m.report.memory_reason);
+    m.report.memory_locked = m.locked;
+  } else {
+    m.report.memory_reason = "not requested (engine.lock_memory = false)";
+  }
+  m.quit.store(false);
+  const RtThreadResult t = start_rt_thread(
+      {m.setup.stack_bytes, m.setup.rt_priority, m.setup.cpu},
+      [](void* self) -> void* {
+        static_cast<Impl*>(self)->loop();
+        return nullptr;
+      },
+      &m, &m.thread);
+  if (!t.started) {
+    m.driver.deactivate();
+    if (m.locked) unlock_memory();
+    m.locked = false;
+    return ParamError{"engine", "RT thread", "a thread that starts", t.error};
+  }
+  m.report.sched_fifo = t.sched_fifo;
+  m.report.sched_reason = t.sched_reason;
+  m.running = true;
+  return m.report;
+}
+
+void Engine::shutdown(double timeout_s) {
+  Impl& m = *impl_;
+  if (!m.running) return;
+  {
+    std::lock_guard lock(m.command_mu);
+    m.send({Command::Kind::kStop, {}}, State::kParking);
+  }
+  const std::int64_t end = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (mono_ns() < end) {
+    const Status s = m.status.load();
+    if (s.commands_done >= m.commands_sent && s.parked &&
+        (s.state == State::kIdle || s.state == State::kFault))
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  m.quit.store(true, std::memory_order_release);
+  pthread_join(m.thread, nullptr);
+  m.running = false;
+  m.is_ready.store(false);
+  m.driver.deactivate();
+  if (m.locked) unlock_memory();
+  m.locked = false;
+}
+
+Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_limits) {
+  std::lock_guard lock(api_mu);
+  auto snap = make_snapshot(s, setup, hard_limits);
+  if (!snap) return snap.error();
+  const Status now = status.load();
+  State st;
+  {
+    std::lock_guard cl(command_mu);
+    st = effective_state(now);
+  }
+  if (scan_busy(st)) {
+    const std::string why =
+        std::string("the engine is ") + state_name(st) + ": stop the scan first";
+    if (!same_model(snap->settings, settings)) {
+      return ParamError{"model.loops", "changed", "the loops and HCE options in use",
+                        "model.loops cannot change while scanning (" + why + ")"};
+    }
+    if (!same_trajectory(snap->settings.trajectory, settings.trajectory)) {
+      return ParamError{"trajectory", "changed", "the trajectory in use",
+                        "the trajectory cannot change while scanning (" + why + ")"};
+    }
+  }
+  auto range = check_frame_range(snap.value(), now.drift.applied);
+  if (!range) return range.error();
+
+  Snapshot& out = snaps.write_slot();
+  out = snap.value();
+  if (!same_drift(s.drift, settings.drift)) ++drift_generation;
+  if (!same_model(s, settings)) ++loops_generation;
+  out.version = ++version;
+  out.drift_generation = drift_generation;
+  out.loops_generation = loops_generation;
+  snaps.publish();
+  settings = snap->settings;
+  hard = hard_limits;
+  return version;
+}
+
+Result<std::uint64_t> Engine::apply(const Settings& s) {
+  return impl_->apply(s, impl_->hard);
+}
+
+Result<std::uint64_t> Engine::apply(const Settings& s, const Limits& hard) {
+  if (auto r = check_limits(hard, hard); !r) return r.error();
+  return impl_->apply(s, hard);
+}
+
+const Settings& Engine::settings() const {
+  return impl_->settings;
+}
+
+const Limits& Engine::hard_limits() const {
+  return impl_->hard;
+}
+
+RangeCheck Engine::check_range(const Settings& s) const {
+  auto snap = make_snapshot(s, impl_->setup, impl_->hard);
+  if (!snap) return RangeCheck{false, {}, {}};
+  return frame_range(snap.value(), impl_->status.load().drift.applied);
+}
+
+Result<bool> Engine::scan_start() {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const State st = m.effective_state(m.status.load());
+  if (st == State::kFault) {
+    return state_error(st, "idle or paused",
+                       "a latched fault needs fault.reset (once the outputs are parked)");
+  }
+  if (st != State::kIdle && st != State::kPaused)
+    return state_error(st, "idle or paused", "stop the running scan or move first");
+  return m.send({Command::Kind::kStart, {}}, State::kCorrecting);
+}
+
+Result<bool> Engine::scan_stop() {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const State st = m.effective_state(m.status.load());
+  if (st == State::kFault) return state_error(st, "not in fault", "the outputs park already");
+  if (st == State::kIdle || st == State::kParking) return true;
+  return m.send({Command::Kind::kStop, {}}, State::kParking);
+}
+
+Result<bool> Engine::scan_pause() {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const State st = m.effective_state(m.status.load());
+  if (st != State::kScanning) return state_error(st, "scanning", "only a running scan pauses");
+  return m.send({Command::Kind::kPause, {}}, State::kPaused);
+}
+
+Result<bool> Engine::scan_resume() {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const State st = m.effective_state(m.status.load());
+  if (st != State::kPaused) return state_error(st, "paused", "only a paused scan resumes");
+  if (m.status.load().commands_done >= m.commands_sent && !m.status.load().resumable) {
+    return state_error(st, "paused within a scan",
+                       "a move left the scan: scan.start begins a new one");
+  }
+  return m.send({Command::Kind::kResume, {}}, State::kScanning);
+}
+
+Result<bool> Engine::move_to(const MoveRequest& r) {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const Status now = m.status.load();
+  const State st = m.effective_state(now);
+  if (st != State::kIdle && st != State::kPaused) {
+    return state_error(st, "idle or paused",
+                       "move.to is refused while scanning or moving: pause or stop first");
+  }
+  const Settings& s = m.settings;
+  auto win = Window::make(s.window);
+  PointMoveConfig pc{{r.x_nm, r.y_nm}, {r.x_nm, r.y_nm}, r.speed_nm_s,          r.approach_rad,
+                     r.approach_nm,    r.settle_s,       m.setup.sample_rate_hz};
+  auto pm = PointMove::make(pc);
+  if (!pm) return pm.error();
+  // The path's box (approach start and target) must map into the compensable range.
+  const AxisBox b = pm->box();
+  auto hx = HceAxis::make(Loop::make(s.loops[0]).value(), s.hce);
+  auto hy = HceAxis::make(Loop::make(s.loops[1]).value(), s.hce);
+  for (double x : {b.x_min, b.x_max}) {
+    for (double y : {b.y_min, b.y_max}) {
+      const AxisNm t = win->axis_at_sample({x, y});
+      const double tx = t.x + now.drift.applied.x, ty = t.y + now.drift.applied.y;
+      if (tx < hx->y_min() || tx > hx->y_max() || ty < hy->y_min() || ty > hy->y_max()) {
+        return ParamError{"x_nm", check::num(r.x_nm) + ", y_nm = " + check::num(r.y_nm),
+                          "a point whose path stays in the compensable range",
+                          "the path reaches axis targets (" + check::num(tx) + ", " +
+                              check::num(ty) +
+                              ") nm, outside the compensable range of model.loops (y0 ± by)"};
+      }
+    }
+  }
+  return m.send({Command::Kind::kMove, r}, State::kMoving);
+}
+
+void Engine::emergency_stop() {
+  impl_->estop.store(true, std::memory_order_release);
+}
+
+Result<bool> Engine::fault_reset() {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.command_mu);
+  const Status now = m.status.load();
+  const State st = m.effective_state(now);
+  if (st != State::kFault) return state_error(st, "fault", "no fault is latched");
+  if (m.estop.load() || !now.parked) {
+    return state_error(st, "fault with every output parked",
+                       "the outputs are still ramping to park: retry once status.parked");
+  }
+  return m.send({Command::Kind::kFaultReset, {}}, State::kIdle);
+}
+
+Status Engine::status() const {
+  return impl_->status.load();
+}
+
+bool Engine::alive() const {
+  const Impl& m = *impl_;
+  if (!m.running) return false;
+  const std::uint64_t hb = m.status.load().heartbeat;
+  const std::int64_t now = mono_ns();
+  std::lock_guard lock(m.alive_mu);
+  if (hb != m.seen_heartbeat || m.seen_at_ns == 0) {
+    m.seen_heartbeat = hb;
+    m.seen_at_ns = now;
+  }
+  return static_cast<double>(now - m.seen_at_ns) * 1e-9 <= m.setup.heartbeat_timeout_s;
+}
+
+bool Engine::ready() const {
+  return impl_->is_ready.load(std::memory_order_acquire);
+}
+
+const RtReport& Engine::rt_report() const {
+  return impl_->report;
+}
+
+const DriverInfo& Engine::driver_info() const {
+  return impl_->info;
+}
+
+const EngineSetup& Engine::setup() const {
+  return impl_->setup;
+}
+
+bool Engine::poll_event(Event* e) {
+  return impl_->events.try_pop(*e);
+}
+
+}  // namespace spmscan::engine

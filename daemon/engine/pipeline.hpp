@@ -1,0 +1,67 @@
+// pipeline.hpp: the per-block stages as plain functions over spans — the same code renders a
+// frame offline (range check, benchmarks) and runs in the RT thread.
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "engine/snapshot.hpp"
+#include "model/result.hpp"
+#include "scan/window.hpp"
+
+namespace spmscan::engine {
+
+/// A drive range that does not fit the limits, for errors ("X drive reaches 312.4 V, 12.4 V
+/// above limits.x.max_V").
+struct RangeCheck {
+  bool ok = true;
+  double min_V[3]{}, max_V[3]{};  ///< compensated drive range per channel over a whole frame
+};
+
+/// Window stage: axis targets of a block whose window moves from w0 (before the block) to w1
+/// (at its end) and whose drift offset moves from off0 to off1; sample i is blended towards w1
+/// by (i + 1)/n, so slewed changes reach the targets as ramps, not per-block steps. With
+/// `moving` false it is w1.map(u, v, off1, x, y).
+void map_targets(const Window& w0, const Window& w1, AxisNm off0, AxisNm off1, bool moving,
+                 std::span<const double> u, std::span<const double> v, std::span<double> x,
+                 std::span<double> y);
+
+/// Uncompensated drive of a block: x[i] = x0 + (y[i] − y0)·bx/by.
+void linear_drive(const LinearGain& g, std::span<const double> y, std::span<double> x);
+
+/// HCE cross-fade: out[i] = w·comp[i] + (1 − w)·lin[i], w moving by `step` per sample towards
+/// `target` (0 or 1). Returns w after the block.
+double crossfade(std::span<const double> comp, std::span<const double> lin, double w, double target,
+                 double step, std::span<double> out);
+
+/// Z stage: z[i] = gain·plane(u[i], v[i]) (V), the sample plane under the frame point.
+void plane_drive(const Window& w, double gain, std::span<const double> u, std::span<const double> v,
+                 std::span<double> z);
+
+/// What the limits stage did to a block of one channel.
+struct LimitStats {
+  std::uint32_t clamped = 0;       ///< samples outside [lo, hi], clamped
+  std::uint32_t slew_limited = 0;  ///< samples that moved more than max_step, limited
+};
+
+/// Limits stage of one channel, in place: clamp to [lo, hi], then limit each step from the
+/// previous output (*prev, updated) to ±max_step. The slew stage comes last, so the output
+/// never steps by more than max_step, whatever the stages before did.
+LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_step, double* prev);
+
+/// Moves *cur towards target by at most max_step; true while it had to limit.
+bool slew_towards(double* cur, double target, double max_step);
+
+/// The drive range of a snapshot's frame: renders the approach from the lower saturation point
+/// and two frames with copies of its HCE axes (the first frame starts from the approach's
+/// memory, the second from the first's), through the same stages as the RT thread, at a rate
+/// reduced so that the check stays fast (the path is the same; only its sampling is coarser).
+/// Uses the drive in use: compensated when settings.hce_enabled, else linear.
+RangeCheck frame_range(const Snapshot& s, AxisNm drift_offset);
+
+/// frame_range() against s.settings.limits; the error has field "frame", the reached voltage as
+/// value, the limits as allowed and the reason "X drive reaches 312.4 V, 12.4 V above
+/// limits.x.max_V".
+Result<RangeCheck> check_frame_range(const Snapshot& s, AxisNm drift_offset);
+
+}  // namespace spmscan::engine

@@ -1,0 +1,503 @@
+// renderer.cpp: the states of the engine (correction, approach, scan, pause, move, park, fault)
+// and the pipeline they drive, block by block.
+#include "engine/renderer.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/pipeline.hpp"
+
+namespace spmscan::engine {
+namespace {
+
+// Moves the point *cur towards target by at most max_step along the straight line.
+bool slew_point(AxisNm* cur, AxisNm target, double max_step) {
+  const double dx = target.x - cur->x, dy = target.y - cur->y;
+  const double d = std::hypot(dx, dy);
+  if (d <= max_step) {
+    *cur = target;
+    return false;
+  }
+  cur->x += dx * (max_step / d);
+  cur->y += dy * (max_step / d);
+  return true;
+}
+
+bool same_window(const WindowConfig& a, const WindowConfig& b) {
+  return a.size_x_nm == b.size_x_nm && a.size_y_nm == b.size_y_nm &&
+         a.centre_x_nm == b.centre_x_nm && a.centre_y_nm == b.centre_y_nm &&
+         a.rotation_rad == b.rotation_rad && a.calibration == b.calibration &&
+         a.plane_gx == b.plane_gx && a.plane_gy == b.plane_gy;
+}
+
+}  // namespace
+
+Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_t capacity)
+    : setup_(setup),
+      fs_(setup.sample_rate_hz),
+      snap_(&initial),
+      cap_(std::max<std::size_t>(capacity, 1)),
+      hce_(initial.hce),
+      corr_{initial.correction, initial.correction},
+      traj_(initial.trajectory),
+      wcfg_(initial.window.config()),
+      win_(initial.window),
+      win_prev_(initial.window) {
+  for (auto* b : {&u_, &v_, &tx_, &ty_, &cx_, &cy_, &lx_, &ly_, &px_, &py_})
+    b->assign(cap_, 0.0);
+  for (auto& b : volts_)
+    b.assign(cap_, 0.0);
+  tags_.assign(cap_, RasterTag{0, kNoPixel, 0});
+  for (int c = 0; c < 3; ++c) {
+    const ChannelLimits& l = initial.settings.limits.channel[c];
+    out_[c] = l.park_V;
+    lo_[c] = l.min_V;
+    hi_[c] = l.max_V;
+  }
+  blend_ = initial.settings.hce_enabled ? 1.0 : 0.0;
+  drift_generation_ = initial.drift_generation;
+  status_.settings_version = initial.version;
+  status_.hce_enabled = initial.settings.hce_enabled;
+  status_.hce_blend = static_cast<float>(blend_);
+  status_.output_V = out_;
+}
+
+void Renderer::use(const Snapshot& s) {
+  snap_ = &s;
+  status_.settings_version = s.version;
+  if (s.drift_generation != drift_generation_) {  // new drift settings: their clock restarts
+    drift_generation_ = s.drift_generation;
+    drift_epoch_ = sample_;
+  }
+}
+
+bool Renderer::drives() const {
+  return state_ == State::kApproach || state_ == State::kScanning || state_ == State::kMoving;
+}
+
+void Renderer::set_state(State s) {
+  if (s == state_) return;
+  state_ = s;
+  status_.state = s;
+  if (s == State::kIdle || s == State::kFault) status_.amplifier_enable = false;
+  status_.resumable = s == State::kPaused && resumable_;
+  event(Engine::Event::Kind::kStateChanged);
+}
+
+void Renderer::event(Engine::Event::Kind k) {
+  if (n_events_ == events_.size()) return;  // the API thread is behind: drop, never block
+  events_[n_events_++] = {k, state_, fault_, status_.frame, status_.heartbeat};
+}
+
+void Renderer::fault(Fault f) {
+  if (state_ == State::kFault) return;
+  fault_ = f;
+  status_.fault = f;
+  memory_valid_ = false;
+  resumable_ = false;
+  move_pending_ = false;
+  set_state(State::kFault);
+  event(Engine::Event::Kind::kFaultLatched);
+}
+
+void Renderer::driver_result(DriverCode c, int queue_full_limit) {
+  if (c == DriverCode::kQueueFull) {
+    if (++queue_full_run_ >= queue_full_limit) fault(Fault::kDriverQueueFull);
+    return;
+  }
+  queue_full_run_ = 0;
+  if (c == DriverCode::kDeviceError || c == DriverCode::kNotActive || c == DriverCode::kRateTooHigh)
+    fault(Fault::kDriverError);
+}
+
+void Renderer::output_lost(std::uint64_t samples, std::uint64_t fault_samples) {
+  status_.underrun_samples += samples;
+  const bool moving = drives() || state_ == State::kCorrecting;
+  if (moving && samples >= fault_samples) {
+    fault(Fault::kUnderrun);
+    return;
+  }
+  if (state_ != State::kScanning) return;
+  // Keep the scan in time with the output clock: run the trajectory past the lost samples.
+  for (std::uint64_t left = samples; left > 0;) {
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(left, cap_));
+    const std::uint64_t frame = tstate_.frame;
+    const std::size_t got = traj_.fill(tstate_, {u_.data(), n}, {v_.data(), n}, {tags_.data(), n});
+    if (tstate_.frame != frame) {
+      status_.frame += tstate_.frame - frame;
+      event(Engine::Event::Kind::kFrameDone);
+    }
+    if (got == 0) break;
+    left -= got;
+  }
+}
+
+bool Renderer::command(const Command& c) {
+  using K = Command::Kind;
+  switch (c.kind) {
+    case K::kStart:
+      if (state_ != State::kIdle && state_ != State::kPaused) return false;
+      traj_ = snap_->trajectory;
+      status_.frame = 0;
+      move_pending_ = false;
+      start_correction();
+      return true;
+    case K::kStop:
+      if (state_ == State::kIdle || state_ == State::kFault || state_ == State::kParking)
+        return state_ != State::kFault;
+      memory_valid_ = false;
+      resumable_ = false;
+      move_pending_ = false;
+      set_state(State::kParking);
+      return true;
+    case K::kPause:
+      if (state_ != State::kScanning) return false;
+      resumable_ = true;
+      set_state(State::kPaused);
+      return true;
+    case K::kResume:
+      if (state_ != State::kPaused || !resumable_) return false;
+      set_state(State::kScanning);
+      return true;
+    case K::kMove:
+      if (state_ != State::kIdle && state_ != State::kPaused) return false;
+      move_req_ = c.move;
+      resumable_ = false;
+      if (!memory_valid_) {
+        move_pending_ = true;
+        start_correction();
+        return true;
+      }
+      return start_move();
+    case K::kFaultReset: {
+      if (state_ != State::kFault) return false;
+      for (int ch = 0; ch < 3; ++ch)
+        if (out_[ch] != snap_->settings.limits.channel[ch].park_V) return false;
+      fault_ = Fault::kNone;
+      status_.fault = fault_;
+      set_state(State::kIdle);
+      return true;
+    }
+  }
+  return false;
+}
+
+void Renderer::start_correction() {
+  hce_ = snap_->hce;  // the model in use from here on (changes are refused until the scan ends)
+  for (int i = 0; i < 2; ++i) {
+    corr_[i] = snap_->correction;
+    corr_[i].start(hce_[i], out_[i], -1.0);
+  }
+  memory_valid_ = false;
+  set_state(State::kCorrecting);
+}
+
+void Renderer::start_approach() {
+  approach_from_ = {hce_[0].y_min(), hce_[1].y_min()};
+  double u0 = 0, v0 = 0;
+  traj_.start_point(&u0, &v0);
+  const AxisNm end = win_.at(u0, v0);
+  const double dist = std::max(std::abs(end.x + off_.x - approach_from_.x),
+                               std::abs(end.y + off_.y - approach_from_.y));
+  // Straight in target space at the centre slew rate: both axes arrive together.
+  const double samples =
+      std::max(1.0, std::ceil(dist / snap_->settings.limits.centre_slew_nm_s * fs_));
+  approach_f_ = 0.0;
+  approach_step_ = 1.0 / samples;
+  tstate_ = TrajectoryState{};
+  set_state(State::kApproach);
+}
+
+AxisNm Renderer::sample_of_target(AxisNm t) const {
+  const auto& m = win_.config().calibration;
+  const double det = m[0] * m[3] - m[1] * m[2];
+  const double x = t.x - off_.x, y = t.y - off_.y;
+  return {(m[3] * x - m[1] * y) / det, (m[0] * y - m[2] * x) / det};
+}
+
+bool Renderer::start_move() {
+  PointMoveConfig pc;
+  pc.from = sample_of_target(target_);
+  pc.to = {move_req_.x_nm, move_req_.y_nm};
+  pc.speed_nm_s = move_req_.speed_nm_s;
+  pc.approach_rad = move_req_.approach_rad;
+  pc.approach_nm = move_req_.approach_nm;
+  pc.settle_s = move_req_.settle_s;
+  pc.sample_rate_hz = fs_;
+  auto m = PointMove::make(pc);  // validated by the API thread already: no error path here
+  if (!m) {
+    set_state(State::kPaused);
+    return false;
+  }
+  move_.emplace(m.value());
+  move_index_ = 0;
+  set_state(State::kMoving);
+  return true;
+}
+
+void Renderer::update_limits(double dt) {
+  for (int c = 0; c < 3; ++c) {
+    const ChannelLimits& l = snap_->settings.limits.channel[c];
+    const double step = l.slew_V_per_s * dt;
+    // Widening takes effect at once; narrowing moves the bound at the channel's slew rate.
+    lo_[c] = l.min_V <= lo_[c] ? l.min_V : std::min(l.min_V, lo_[c] + step);
+    hi_[c] = l.max_V >= hi_[c] ? l.max_V : std::max(l.max_V, hi_[c] - step);
+  }
+}
+
+void Renderer::update_window(double dt) {
+  const Snapshot& s = *snap_;
+  const Limits& lim = s.settings.limits;
+  win_prev_ = win_;
+  off_prev_ = off_;
+  win_moving_ = false;
+  const AxisNm user = s.drift.at(static_cast<double>(sample_ - drift_epoch_) / fs_);
+  DriftStatus ds = s.drift_limiter.apply({user, {}, {}});
+  if (state_ == State::kPaused) {  // holding: nothing moves until resume
+    ds.applied = off_;
+    status_.drift = ds;
+    return;
+  }
+  const WindowConfig& want = s.window.config();
+  if (!drives()) {  // nothing follows the window: take the new one at once
+    off_ = ds.applied;
+    if (!same_window(wcfg_, want)) {
+      wcfg_ = want;
+      win_ = s.window;
+    }
+    status_.drift = ds;
+    return;
+  }
+  slew_point(&off_, ds.applied, lim.centre_slew_nm_s * dt);
+  ds.applied = off_;
+  status_.drift = ds;
+  win_moving_ = !(off_ == off_prev_);
+  if (same_window(wcfg_, want)) return;
+  WindowConfig w = want;  // calibration and plane are taken as they are; these three slew
+  AxisNm centre{wcfg_.centre_x_nm, wcfg_.centre_y_nm};
+  slew_point(&centre, {want.centre_x_nm, want.centre_y_nm}, lim.centre_slew_nm_s * dt);
+  w.centre_x_nm = centre.x;
+  w.centre_y_nm = centre.y;
+  w.size_x_nm = wcfg_.size_x_nm;
+  w.size_y_nm = wcfg_.size_y_nm;
+  w.rotation_rad = wcfg_.rotation_rad;
+  slew_towards(&w.size_x_nm, want.size_x_nm, lim.size_slew_nm_s * dt);
+  slew_towards(&w.size_y_nm, want.size_y_nm, lim.size_slew_nm_s * dt);
+  slew_towards(&w.rotation_rad, want.rotation_rad, lim.rotation_slew_rad_s * dt);
+  // Between two validated windows every intermediate one is valid: make() takes no error path.
+  auto made = Window::make(w);
+  if (!made) return;
+  wcfg_ = w;
+  win_ = same_window(w, want) ? s.window : made.value();
+  win_moving_ = true;
+}
+
+void Renderer::fill_const(std::span<double> v, double x) {
+  std::fill(v.begin(), v.end(), x);
+}
+
+void Renderer::drive_xy(std::size_t n, double* hce_clamps) {
+  const Snapshot& s = *snap_;
+  const std::uint64_t t0 = now_ns();
+  const HceBlockReport rx = hce_[0].drive_block({tx_.data(), n}, {cx_.data(), n});
+  const HceBlockReport ry = hce_[1].drive_block({ty_.data(), n}, {cy_.data(), n});
+  linear_drive(s.linear[0], {tx_.data(), n}, {lx_.data(), n});
+  linear_drive(s.linear[1], {ty_.data(), n}, {ly_.data(), n});
+  const double target = s.settings.hce_enabled ? 1.0 : 0.0;
+  const double step = 1.0 / s.crossfade_samples;
+  crossfade({cx_.data(), n}, {lx_.data(), n}, blend_, target, step, {volts_[0].data(), n});
+  blend_ = crossfade({cy_.data(), n}, {ly_.data(), n}, blend_, target, step, {volts_[1].data(), n});
+  *hce_clamps += rx.clamped_low + rx.clamped_high + ry.clamped_low + ry.clamped_high;
+  stage(&StageTimes::hce_ns, t0, now_ns());
+}
+
+std::size_t Renderer::render_scan(std::size_t n) {
+  const std::uint64_t t0 = now_ns();
+  const std::uint64_t frame = tstate_.frame;
+  const std::size_t got = traj_.fill(tstate_, {u_.data(), n}, {v_.data(), n}, {tags_.data(), n});
+  if (tstate_.frame != frame) {
+    status_.frame += tstate_.frame - frame;
+    event(Engine::Event::Kind::kFrameDone);
+  }
+  const std::uint64_t t1 = now_ns();
+  stage(&StageTimes::trajectory_ns, t0, t1);
+  map_targets(win_prev_, win_, off_prev_, off_, win_moving_, {u_.data(), got}, {v_.data(), got},
+              {tx_.data(), got}, {ty_.data(), got});
+  plane_drive(win_, snap_->settings.z_volts_per_nm, {u_.data(), got}, {v_.data(), got},
+              {volts_[2].data(), got});
+  stage(&StageTimes::window_ns, t1, now_ns());
+  if (got > 0) {
+    status_.line = tags_[got - 1].line;
+    status_.frame_progress = traj_.progress(tstate_);
+  }
+  return got;
+}
+
+void Renderer::render_correction(std::size_t n) {
+  double u0 = 0, v0 = 0;
+  traj_.start_point(&u0, &v0);
+  fill_const({volts_[2].data(), n}, snap_->settings.z_volts_per_nm * win_.plane_at(u0, v0));
+  for (std::size_t k = 0; k < n; ++k) {
+    volts_[0][k] = corr_[0].next(hce_[0]);
+    volts_[1][k] = corr_[1].next(hce_[1]);
+  }
+  target_ = {hce_[0].y_min(), hce_[1].y_min()};
+  fill_const({tx_.data(), n}, target_.x);
+  fill_const({ty_.data(), n}, target_.y);
+  if (corr_[0].done() && corr_[1].done()) {
+    memory_valid_ = true;
+    if (move_pending_) {
+      move_pending_ = false;
+      start_move();
+    } else {
+      start_approach();
+    }
+  }
+}
+
+void Renderer::render_approach(std::size_t n) {
+  double u0 = 0, v0 = 0;
+  traj_.start_point(&u0, &v0);
+  const AxisNm a = win_prev_.at(u0, v0), b = win_.at(u0, v0);
+  const double inv = 1.0 / static_cast<double>(n);
+  double f = approach_f_;
+  for (std::size_t k = 0; k < n; ++k) {
+    // The end point follows a slewing window and drift, like the scan that starts there.
+    const double g = (k + 1) * inv;
+    const double ex = g * (b.x + off_.x) + (1 - g) * (a.x + off_prev_.x);
+    const double ey = g * (b.y + off_.y) + (1 - g) * (a.y + off_prev_.y);
+    f = std::min(1.0, f + approach_step_);
+    tx_[k] = approach_from_.x + f * (ex - approach_from_.x);
+    ty_[k] = approach_from_.y + f * (ey - approach_from_.y);
+  }
+  approach_f_ = f;
+  fill_const({volts_[2].data(), n}, snap_->settings.z_volts_per_nm * win_.plane_at(u0, v0));
+}
+
+void Renderer::render_move(std::size_t n) {
+  move_->fill(&move_index_, {px_.data(), n}, {py_.data(), n});
+  const WindowConfig& c = win_.config();
+  for (std::size_t k = 0; k < n; ++k) {
+    const AxisNm t = win_.axis_at_sample({px_[k], py_[k]});
+    tx_[k] = t.x + off_.x;
+    ty_[k] = t.y + off_.y;
+    volts_[2][k] = snap_->settings.z_volts_per_nm * (c.plane_gx * px_[k] + c.plane_gy * py_[k]);
+  }
+}
+
+std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
+  n = std::min(n, cap_);
+  const Snapshot& s = *snap_;
+  const double dt = static_cast<double>(n) / fs_;
+  update_limits(dt);
+  update_window(dt);
+  std::fill_n(tags_.begin(), n, RasterTag{0, kNoPixel, 0});
+  double hce_clamps = 0;
+  const std::uint64_t t0 = now_ns();
+  const State rendering = state_;
+  switch (rendering) {
+    case State::kCorrecting:
+      render_correction(n);  // ends by starting the approach or the move
+      break;
+    case State::kApproach:
+      render_approach(n);
+      drive_xy(n, &hce_clamps);
+      break;
+    case State::kScanning:
+      n = render_scan(n);
+      drive_xy(n, &hce_clamps);
+      break;
+    case State::kMoving:
+      render_move(n);
+      drive_xy(n, &hce_clamps);
+      break;
+    case State::kPaused:
+      for (int c = 0; c < 3; ++c)
+        fill_const({volts_[c].data(), n}, out_[c]);
+      fill_const({tx_.data(), n}, target_.x);
+      fill_const({ty_.data(), n}, target_.y);
+      break;
+    case State::kIdle:
+    case State::kParking:
+    case State::kFault:
+      for (int c = 0; c < 3; ++c)
+        fill_const({volts_[c].data(), n}, s.settings.limits.channel[c].park_V);
+      fill_const({tx_.data(), n}, target_.x);
+      fill_const({ty_.data(), n}, target_.y);
+      blend_ = s.settings.hce_enabled ? 1.0 : 0.0;
+      break;
+  }
+  const bool was_driving =
+      rendering == State::kApproach || rendering == State::kScanning || rendering == State::kMoving;
+  if (n > 0 && was_driving) target_ = {tx_[n - 1], ty_[n - 1]};
+  if (rendering == State::kCorrecting || rendering == State::kApproach)
+    stage(&StageTimes::trajectory_ns, t0, now_ns());
+  if (rendering == State::kApproach && approach_f_ >= 1.0) set_state(State::kScanning);
+  // The move ends once its last sample (the target, or the end of the settle time) is out.
+  if (rendering == State::kMoving && move_index_ > move_->total_samples()) {
+    set_state(State::kPaused);
+  }
+
+  // A parking block keeps the amplifier on unless it starts parked already.
+  bool parked_before = true;
+  for (int c = 0; c < 3; ++c)
+    parked_before = parked_before && out_[c] == s.settings.limits.channel[c].park_V;
+  const std::uint64_t t1 = now_ns();
+  std::uint32_t clamped = 0;
+  for (int c = 0; c < 3; ++c) {
+    const LimitStats ls = limit_channel({volts_[c].data(), n}, lo_[c], hi_[c],
+                                        s.settings.limits.channel[c].slew_V_per_s / fs_, &out_[c]);
+    clamped += ls.clamped;
+    status_.slew_limited_samples += ls.slew_limited;
+  }
+  status_.clamped_samples += clamped;
+  stage(&StageTimes::limits_ns, t1, now_ns());
+
+  bool parked = true;
+  for (int c = 0; c < 3; ++c)
+    parked = parked && out_[c] == s.settings.limits.channel[c].park_V;
+  const bool enable = state_ != State::kIdle && state_ != State::kFault &&
+                      !(state_ == State::kParking && parked_before);
+  block->first_sample = sample_;
+  block->sample_rate_hz = fs_;
+  for (int c = 0; c < 3; ++c)
+    block->volts[c] = {volts_[c].data(), n};
+  block->target_x_nm = {tx_.data(), n};
+  block->target_y_nm = {ty_.data(), n};
+  block->tags = {tags_.data(), n};
+  block->amplifier_enable = enable;
+  sample_ += n;
+
+  if (was_driving && hce_clamps > 0) fault(Fault::kHceRange);
+  if (was_driving && clamped > 0) fault(Fault::kLimit);
+  if (state_ == State::kParking && parked) set_state(State::kIdle);
+
+  status_.samples = sample_;
+  status_.state = state_;
+  status_.fault = fault_;
+  status_.amplifier_enable = enable && state_ != State::kIdle && state_ != State::kFault;
+  status_.hce_enabled = s.settings.hce_enabled && blend_ == 1.0;
+  status_.hce_blend = static_cast<float>(blend_);
+  status_.output_V = out_;
+  status_.target_x_nm = target_.x;
+  status_.target_y_nm = target_.y;
+  status_.parked = parked;
+  status_.memory_valid = memory_valid_;
+  return n;
+}
+
+std::uint64_t Renderer::now_ns() const {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
+}
+
+void Renderer::stage(std::uint32_t StageTimes::*field, std::uint64_t t0, std::uint64_t t1) {
+  const auto d = static_cast<std::uint32_t>(std::min<std::uint64_t>(t1 - t0, 0xFFFFFFFFu));
+  status_.stage_last.*field = d;
+  status_.stage_max.*field = std::max(status_.stage_max.*field, d);
+}
+
+}  // namespace spmscan::engine

@@ -1,0 +1,121 @@
+// renderer.hpp: the RT thread's state machine — one block per period from the snapshot in use,
+// with every buffer preallocated; no clock, thread or driver, so it also runs offline.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "drivers/driver.hpp"
+#include "engine/engine.hpp"
+#include "engine/snapshot.hpp"
+#include "engine/status.hpp"
+#include "hce/axis.hpp"
+#include "hce/correction.hpp"
+#include "scan/point_move.hpp"
+#include "scan/trajectory.hpp"
+#include "scan/window.hpp"
+
+namespace spmscan::engine {
+
+/// A request from the API thread to the RT thread (through the command ring).
+struct Command {
+  enum class Kind : std::uint8_t { kStart, kStop, kPause, kResume, kMove, kFaultReset };
+  Kind kind = Kind::kStop;  ///< what to do
+  MoveRequest move{};       ///< kMove only
+};
+
+/// Renders blocks. Constructed (allocating its buffers) outside the RT thread; afterwards every
+/// member is allocation-free, lock-free and non-throwing.
+class Renderer {
+ public:
+  /// Buffers for blocks of up to `capacity` samples; `initial` stays in use until use().
+  Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_t capacity);
+
+  /// The snapshot to render from from now on; it must stay valid until the next use().
+  void use(const Snapshot& s);
+  /// Carries out a command; false when the state refuses it (nothing changes).
+  bool command(const Command& c);
+  /// Latches a fault (the first one is kept): enable off, ramp to park, memory invalid.
+  void fault(Fault f);
+  /// The driver's answer to the last block: device errors latch, a full queue latches once it
+  /// stayed full for `queue_full_limit` blocks in a row.
+  void driver_result(DriverCode c, int queue_full_limit);
+  /// The output lacked `samples` (an underrun): a scan skips them so that it stays in time with
+  /// the output clock (the slew stage keeps the drive from jumping); `fault_samples` or more
+  /// while the outputs move latch kUnderrun.
+  void output_lost(std::uint64_t samples, std::uint64_t fault_samples);
+
+  /// Renders up to `n` samples (at most the capacity) and points `block` at them.
+  std::size_t render(std::size_t n, OutputBlock* block);
+
+  State state() const { return state_; }  ///< the current state
+  Status& status() { return status_; }    ///< the status record (the engine adds its fields)
+  /// Events since the last clear_events().
+  std::span<const Engine::Event> events() const { return {events_.data(), n_events_}; }
+  void clear_events() { n_events_ = 0; }         ///< drop the events (after handing them on)
+  std::size_t capacity() const { return cap_; }  ///< largest block
+
+ private:
+  bool drives() const;  // the outputs follow targets (approach, scanning, moving)
+  void set_state(State s);
+  void event(Engine::Event::Kind k);
+  void start_correction();
+  void start_approach();
+  bool start_move();
+  void update_limits(double dt);
+  void update_window(double dt);
+  void drive_xy(std::size_t n, double* hce_clamps);
+  void fill_const(std::span<double> v, double x);
+  std::size_t render_scan(std::size_t n);
+  void render_correction(std::size_t n);
+  void render_approach(std::size_t n);
+  void render_move(std::size_t n);
+  AxisNm sample_of_target(AxisNm t) const;
+  std::uint64_t now_ns() const;
+  void stage(std::uint32_t StageTimes::*field, std::uint64_t t0, std::uint64_t t1);
+
+  EngineSetup setup_;
+  double fs_;
+  const Snapshot* snap_;
+  std::size_t cap_;
+  std::vector<double> u_, v_, tx_, ty_, cx_, cy_, lx_, ly_, px_, py_;
+  std::array<std::vector<double>, 3> volts_;
+  std::vector<RasterTag> tags_;
+
+  State state_ = State::kIdle;
+  Fault fault_ = Fault::kNone;
+  bool memory_valid_ = false;
+  bool resumable_ = false;  // paused within a scan (not after a move)
+  bool move_pending_ = false;
+  MoveRequest move_req_{};
+  std::optional<PointMove> move_;
+  std::uint64_t move_index_ = 0;
+
+  std::array<HceAxis, 2> hce_;
+  std::array<CompulsoryCorrection, 2> corr_;
+  Trajectory traj_;
+  TrajectoryState tstate_{};
+  double approach_f_ = 0, approach_step_ = 0;
+  AxisNm approach_from_{};
+
+  WindowConfig wcfg_{};
+  Window win_, win_prev_;
+  bool win_moving_ = false;
+  AxisNm off_{}, off_prev_{};
+  std::uint64_t drift_generation_ = 0, drift_epoch_ = 0;
+
+  std::array<double, 3> out_{}, lo_{}, hi_{};
+  double blend_ = 1.0;
+  AxisNm target_{};
+  int queue_full_run_ = 0;
+  std::uint64_t sample_ = 0;
+
+  Status status_{};
+  std::array<Engine::Event, 16> events_{};
+  std::size_t n_events_ = 0;
+};
+
+}  // namespace spmscan::engine

@@ -1,0 +1,171 @@
+// snapshot.cpp: validation of a whole Settings into a Snapshot, naming fields by settings path.
+#include "engine/snapshot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "model/loop.hpp"
+#include "model/param_check.hpp"
+#include "scan/raster.hpp"
+
+namespace spmscan::engine {
+namespace {
+
+using check::bad;
+using check::num;
+
+constexpr const char* kChannelNames[3] = {"x", "y", "z"};
+
+// The error of a lib object, its field put under the settings path `prefix`.
+ParamError under(std::string prefix, ParamError e) {
+  e.field = prefix + "." + e.field;
+  return e;
+}
+
+Result<bool> check_channel(const ChannelLimits& c, const ChannelLimits& h, const std::string& at) {
+  const std::string range = "[" + num(h.min_V) + ", " + num(h.max_V) + "] V (the hard limits)";
+  if (!(c.min_V >= h.min_V && c.min_V <= h.max_V)) return bad(at + ".min_V", c.min_V, range);
+  if (!(c.max_V >= h.min_V && c.max_V <= h.max_V)) return bad(at + ".max_V", c.max_V, range);
+  if (!(c.max_V > c.min_V)) return bad(at + ".max_V", c.max_V, "> min_V = " + num(c.min_V) + " V");
+  if (!(c.slew_V_per_s > 0.0 && c.slew_V_per_s <= h.slew_V_per_s)) {
+    return bad(at + ".slew_V_per_s", c.slew_V_per_s,
+               "0 < slew_V_per_s ≤ " + num(h.slew_V_per_s) + " V/s (the hard limit)");
+  }
+  if (!(c.park_V >= c.min_V && c.park_V <= c.max_V)) {
+    return bad(at + ".park_V", c.park_V, "[" + num(c.min_V) + ", " + num(c.max_V) + "] V",
+               "the park value lies inside the limits");
+  }
+  return true;
+}
+
+Result<bool> check_rate(double v, double hard, const std::string& field, const char* unit) {
+  if (!(v > 0.0 && v <= hard)) {
+    return bad(field, v, "0 < " + field + " ≤ " + num(hard) + " " + unit + " (the hard limit)");
+  }
+  return true;
+}
+
+// One line of the trajectory in samples: the raster's forward line, else a frame per line.
+std::uint32_t line_samples(const Trajectory& t) {
+  const TrajectoryConfig& c = t.config();
+  if (c.mode == ScanMode::kRaster || c.mode == ScanMode::kRasterIdle) {
+    auto r = Raster::make(c.frame);
+    if (r) return std::max<std::uint32_t>(1, r->timing().forward_samples);
+  }
+  const std::uint64_t per_line = t.frame_samples() / std::max(1, c.frame.lines);
+  return static_cast<std::uint32_t>(std::clamp<std::uint64_t>(per_line, 1, 1u << 30));
+}
+
+}  // namespace
+
+bool same_model(const Settings& a, const Settings& b) {
+  return a.loops == b.loops && a.hce.minor_split_exponent == b.hce.minor_split_exponent;
+}
+
+bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
+  const RasterConfig &f = a.frame, &g = b.frame;
+  return a.mode == b.mode && f.pixels_per_line == g.pixels_per_line && f.lines == g.lines &&
+         f.line_rate_hz == g.line_rate_hz && f.tip_speed_nm_s == g.tip_speed_nm_s &&
+         f.line_length_nm == g.line_length_nm && f.sample_rate_hz == g.sample_rate_hz &&
+         f.backward_speed_ratio == g.backward_speed_ratio && f.overscan == g.overscan &&
+         f.return_lines == g.return_lines && a.idle_speed_ratio == b.idle_speed_ratio &&
+         a.spiral_constant_linear_speed == b.spiral_constant_linear_speed &&
+         a.spiral_turns == b.spiral_turns && a.cycloid_radius == b.cycloid_radius;
+}
+
+bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {
+  if (!(a.velocity_nm_s == b.velocity_nm_s) || a.table.size() != b.table.size()) return false;
+  for (std::size_t i = 0; i < a.table.size(); ++i) {
+    if (a.table[i].t_s != b.table[i].t_s || !(a.table[i].offset == b.table[i].offset)) return false;
+  }
+  return true;
+}
+
+Result<bool> check_limits(const Limits& l, const Limits& hard) {
+  for (int c = 0; c < 3; ++c) {
+    auto r =
+        check_channel(l.channel[c], hard.channel[c], std::string("limits.") + kChannelNames[c]);
+    if (!r) return r.error();
+  }
+  if (auto r =
+          check_rate(l.centre_slew_nm_s, hard.centre_slew_nm_s, "limits.centre_slew_nm_s", "nm/s");
+      !r)
+    return r.error();
+  if (auto r = check_rate(l.size_slew_nm_s, hard.size_slew_nm_s, "limits.size_slew_nm_s", "nm/s");
+      !r)
+    return r.error();
+  if (auto r = check_rate(l.rotation_slew_rad_s, hard.rotation_slew_rad_s,
+                          "limits.rotation_slew_rad_s", "rad/s");
+      !r)
+    return r.error();
+  return true;
+}
+
+Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, const Limits& hard) {
+  Settings s = in;
+  s.trajectory.frame.sample_rate_hz = setup.sample_rate_hz;
+  s.correction.sample_rate_hz = setup.sample_rate_hz;
+
+  auto traj = Trajectory::make(s.trajectory);
+  if (!traj) return under("trajectory", traj.error());
+  auto win = Window::make(s.window);
+  if (!win) return under("window", win.error());
+  if (!(s.z_volts_per_nm >= -1e3 && s.z_volts_per_nm <= 1e3))
+    return bad("z_volts_per_nm", s.z_volts_per_nm, "−1000 … 1000 V/nm");
+
+  HceOptions opt = s.hce;
+  std::array<Result<HceAxis>, 2> axes{ParamError{}, ParamError{}};
+  std::array<LinearGain, 2> linear{};
+  for (int i = 0; i < 2; ++i) {
+    const std::string at = "model.loops[" + std::to_string(i) + "]";
+    auto loop = Loop::make(s.loops[i]);
+    if (!loop) return under(at, loop.error());
+    axes[i] = HceAxis::make(loop.value(), opt);
+    if (!axes[i]) {
+      ParamError e = axes[i].error();
+      // HceAxis names the options' fields bare; the loop's fields go under the loop.
+      return under(e.field == "minor_split_exponent" ? std::string("model.hce") : at, e);
+    }
+    const LoopParams& p = s.loops[i];
+    linear[i] = {p.x0, p.y0, p.bx / p.by};
+  }
+
+  auto drift = UserDrift::make(s.drift);
+  if (!drift) return under("drift", drift.error());
+  if (auto r = check_limits(s.limits, hard); !r) return r.error();
+  auto corr = CompulsoryCorrection::make(s.correction);
+  if (!corr) return under("correction", corr.error());
+  // The correction's ramp must pass the slew stage unchanged, or the memory would be reset
+  // before the drive reached the saturation point.
+  const double xy_slew =
+      std::min(s.limits.channel[0].slew_V_per_s, s.limits.channel[1].slew_V_per_s);
+  if (s.correction.slew_v_per_s > xy_slew) {
+    return bad("correction.slew_v_per_s", s.correction.slew_v_per_s,
+               "≤ " + num(xy_slew) + " V/s (limits.x and limits.y slew_V_per_s)");
+  }
+
+  // The window, overscan included, must lie in the compensable range of both loops; the drift
+  // offset then saturates where the window would leave it.
+  const Trajectory& t = traj.value();
+  const AxisBox box = win->box(t.u_extent(), t.v_extent());
+  const HceAxis& hx = axes[0].value();
+  const HceAxis& hy = axes[1].value();
+  const DriftLimitsConfig dl{hx.y_min(), hx.y_max(), hy.y_min(), hy.y_max(), 0.0};
+  auto limiter = DriftLimiter::make(dl, box);
+  if (!limiter) {
+    ParamError e = limiter.error();
+    const bool x_axis = e.field == "window.x";
+    e.field = "frame";
+    e.reason = std::string(x_axis ? "X" : "Y") +
+               " targets leave the compensable range of model.loops[" + (x_axis ? "0" : "1") +
+               "] (y0 ± by): shrink or move the window, or widen the loop";
+    return e;
+  }
+
+  Snapshot snap{s, t, win.value(), {hx, hy}, linear, drift.value(), limiter.value(), corr.value()};
+  snap.crossfade_samples = line_samples(t);
+  return snap;
+}
+
+}  // namespace spmscan::engine

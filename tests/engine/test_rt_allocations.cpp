@@ -1,0 +1,123 @@
+// test_rt_allocations.cpp: the RT thread allocates (and frees) nothing after it starts, across
+// a scan with window changes, HCE toggling, pause/resume, a move, an emergency stop and reset.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "engine/rt_thread.hpp"
+#include "engine_fixture.hpp"
+
+namespace {
+
+thread_local bool t_counting = false;
+std::atomic<long> g_rt_allocations{0};
+
+void* counted_alloc(std::size_t n) {
+  if (t_counting) g_rt_allocations.fetch_add(1);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+
+void counted_free(void* p) {
+  if (p && t_counting) g_rt_allocations.fetch_add(1);
+  std::free(p);
+}
+
+}  // namespace
+
+// The test binary's global allocation functions: they count only in the RT thread.
+void* operator new(std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new[](std::size_t n) {
+  return counted_alloc(n);
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (t_counting) g_rt_allocations.fetch_add(1);
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+
+namespace spmscan::engine_test {
+namespace {
+
+using engine::State;
+using engine::Status;
+
+struct ClearHook {
+  ~ClearHook() { engine::set_rt_thread_hook(nullptr); }
+};
+
+TEST(RtAllocations, NoneInTheRtThreadAcrossAFullSession) {
+  ClearHook clear;
+  engine::set_rt_thread_hook([] { t_counting = true; });
+  g_rt_allocations.store(0);
+  Rig rig;
+  ASSERT_TRUE(rig.engine->scan_start().ok());
+  ASSERT_TRUE(rig.wait_state(State::kScanning));
+  // A sanity check that the counter sees this thread's allocations when asked to.
+  t_counting = true;
+  delete new int(1);
+  t_counting = false;
+  EXPECT_EQ(g_rt_allocations.exchange(0), 2);
+
+  engine::Settings s = rig.engine->settings();
+  s.window.centre_x_nm = 300.0;
+  s.window.rotation_rad = 0.2;
+  s.window.size_x_nm = 1500.0;
+  s.drift.velocity_nm_s = {50.0, -20.0};
+  s.drift.table = {{0.0, {0.0, 0.0}}, {0.05, {10.0, 5.0}}};
+  ASSERT_TRUE(rig.engine->apply(s).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  s.hce_enabled = false;
+  ASSERT_TRUE(rig.engine->apply(s).ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  s.hce_enabled = true;
+  ASSERT_TRUE(rig.engine->apply(s).ok());
+  ASSERT_TRUE(rig.wait([](const Status& st) { return st.frame >= 1; }));
+  ASSERT_TRUE(rig.engine->scan_pause().ok());
+  ASSERT_TRUE(rig.wait_state(State::kPaused));
+  engine::MoveRequest m;
+  m.x_nm = 100.0;
+  m.y_nm = 100.0;
+  m.speed_nm_s = 1e5;
+  ASSERT_TRUE(rig.engine->move_to(m).ok());
+  ASSERT_TRUE(rig.wait_state(State::kMoving));
+  ASSERT_TRUE(rig.wait_state(State::kPaused));
+  ASSERT_TRUE(rig.engine->scan_start().ok());
+  ASSERT_TRUE(rig.wait_state(State::kScanning));
+  ASSERT_TRUE(rig.engine->scan_pause().ok());
+  ASSERT_TRUE(rig.wait_state(State::kPaused));
+  ASSERT_TRUE(rig.engine->scan_resume().ok());
+  ASSERT_TRUE(rig.wait_state(State::kScanning));
+  rig.engine->emergency_stop();
+  ASSERT_TRUE(rig.wait([](const Status& st) { return st.state == State::kFault && st.parked; }));
+  ASSERT_TRUE(rig.engine->fault_reset().ok());
+  ASSERT_TRUE(rig.wait_state(State::kIdle));
+  ASSERT_TRUE(rig.engine->scan_start().ok());
+  ASSERT_TRUE(rig.wait_state(State::kScanning));
+  rig.engine->shutdown();
+  engine::Engine::Event e;
+  int events = 0;
+  while (rig.engine->poll_event(&e))
+    ++events;
+  EXPECT_GT(events, 10);
+  EXPECT_EQ(rig.engine->status().fault, engine::Fault::kNone);
+  EXPECT_EQ(g_rt_allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace spmscan::engine_test

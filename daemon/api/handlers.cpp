@@ -1,0 +1,70 @@
+// handlers.cpp: error mapping of the methods and the apply-then-persist step every change takes.
+#include "api/handlers.hpp"
+
+#include "api/settings_json.hpp"
+
+#include <utility>
+
+namespace spmscan::api {
+
+using nlohmann::json;
+
+void add(rpc::Server& server, Context& ctx, const std::string& name, Method m) {
+  server.add_method(name, [&ctx, m = std::move(m)](const json& params, rpc::CallContext&) {
+    try {
+      return m(params, ctx);
+    } catch (const config::FieldError& e) {
+      throw rpc::to_rpc_error(e.error, rpc::code::kInvalidParams);
+    }
+  });
+}
+
+void refused(const ParamError& e) {
+  if (e.field == "state") {
+    const bool fault = e.value == engine::state_name(engine::State::kFault);
+    throw rpc::to_rpc_error(e, fault ? rpc::code::kFault : rpc::code::kBusy);
+  }
+  // The engine refuses a change of the loops or the trajectory while scanning, and a command
+  // when its queue is full: both are conflicts with what it is doing, not bad values.
+  if (e.field == "command" || e.value == "changed") throw rpc::to_rpc_error(e, rpc::code::kBusy);
+  if (engine::is_range_error(e)) throw rpc::to_rpc_error(e, rpc::code::kRange);
+  throw rpc::to_rpc_error(e, rpc::code::kInvalidParams);
+}
+
+json commit(Context& ctx, const engine::Settings& next, const json& patch) {
+  auto applied = ctx.engine.apply(next);
+  if (!applied) refused(applied.error());
+  json reply = {{"settings_version", applied.value()}};
+  if (!patch.empty()) {
+    auto saved = ctx.persistence.merge(patch);
+    if (!saved) reply["save_error"] = saved.error().message();
+  }
+  return reply;
+}
+
+std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& config,
+                                                 const Persistence& persistence,
+                                                 const std::string& name) {
+  const auto it = config.profiles.find(name);
+  if (it != config.profiles.end()) return it->second;
+  const json& t = persistence.tunables();
+  if (!t.contains("profiles") || !t["profiles"].is_object() || !t["profiles"].contains(name)) {
+    return std::nullopt;
+  }
+  config::ModelProfile p;
+  try {
+    read_profile(t["profiles"][name], "/profiles/" + name, p);
+  } catch (const config::FieldError&) {
+    return std::nullopt;
+  }
+  return p;
+}
+
+config::Fields params_of(const json& params) {
+  if (!params.is_null() && !params.is_object()) {
+    config::refuse("", params, "named params: an object {…}", "positional params are not used");
+  }
+  return config::Fields(params, "", true);
+}
+
+}  // namespace spmscan::api

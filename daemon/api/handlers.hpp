@@ -1,0 +1,46 @@
+// handlers.hpp: what the method modules share — registration with error mapping, and commit.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "api/methods.hpp"
+#include "config/fields.hpp"
+
+namespace spmscan::api {
+
+/// A method body: params → result; throws config::FieldError (→ kInvalidParams) or RpcError.
+using Method = std::function<nlohmann::json(const nlohmann::json& params, Context& ctx)>;
+
+/// Registers `name` on the server with the FieldError → RpcError mapping.
+void add(rpc::Server& server, Context& ctx, const std::string& name, Method m);
+
+/// Throws the RpcError for an engine refusal: a state conflict → kBusy (kFault when a fault is
+/// latched), a frame beyond the drive or compensable range → kRange, anything else
+/// kInvalidParams.
+[[noreturn]] void refused(const ParamError& e);
+
+/// Applies `next` to the engine (which makes the range check; nothing changes when it
+/// refuses), then merges `patch` into the persisted tunables. Returns {"settings_version": v},
+/// plus "save_error" when the change is in force but could not be saved.
+nlohmann::json commit(Context& ctx, const engine::Settings& next, const nlohmann::json& patch);
+
+/// The model profile `name`: a configured one, else one saved through the API (nullopt when
+/// neither exists or the saved one is no longer valid).
+std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& config,
+                                                 const Persistence& persistence,
+                                                 const std::string& name);
+
+/// Refuses any params but an object or null/absent (the methods take named params only).
+config::Fields params_of(const nlohmann::json& params);
+
+/// Registration of each module's methods.
+void register_info(rpc::Server& server, Context& ctx);   ///< server.info, status.get
+void register_scan(rpc::Server& server, Context& ctx);   ///< scan.*, move.to
+void register_model(rpc::Server& server, Context& ctx);  ///< model.*
+void register_state(rpc::Server& server, Context& ctx);  ///< drift.*, limits.*, state, faults
+
+}  // namespace spmscan::api

@@ -1,0 +1,132 @@
+// info_methods.cpp: server.info and status.get — what the daemon is and what the engine does.
+#include <chrono>
+#include <cstdint>
+
+#include "api/handlers.hpp"
+
+namespace spmscan::api {
+
+using nlohmann::json;
+
+namespace {
+
+json pair_json(const AxisNm& a) {
+  return {{"x", a.x}, {"y", a.y}};
+}
+
+json stage_json(const engine::StageTimes& t) {
+  return {{"trajectory_ns", t.trajectory_ns},
+          {"window_ns", t.window_ns},
+          {"hce_ns", t.hce_ns},
+          {"limits_ns", t.limits_ns},
+          {"driver_ns", t.driver_ns}};
+}
+
+// Bin k counts wake latencies in [2^k, 2^(k+1)) µs and bin 0 those below 2 µs; the last bin
+// also takes everything beyond its lower edge.
+json latency_json(const engine::Status& s) {
+  json edges = json::array({0});
+  for (int k = 1; k <= engine::kLatencyBins; ++k)
+    edges.push_back(std::uint64_t{1} << k);
+  return {
+      {"bin_edges_us", edges}, {"counts", s.wake_latency_hist}, {"max_us", s.wake_latency_max_us}};
+}
+
+json info_json(const Context& ctx) {
+  const DriverInfo& d = ctx.engine.driver_info();
+  json channels = json::array();
+  const char* names[kChannels] = {"x", "y", "z"};
+  for (int c = 0; c < kChannels; ++c) {
+    const ChannelInfo& ch = d.channels[c];
+    channels.push_back({{"channel", names[c]},
+                        {"min_V", ch.min_V},
+                        {"max_V", ch.max_V},
+                        {"park_V", ch.park_V},
+                        {"resolution_V", ch.resolution_V}});
+  }
+  const engine::RtReport& rt = ctx.engine.rt_report();
+  const engine::EngineSetup& setup = ctx.engine.setup();
+  const double uptime =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - ctx.started).count();
+  return {{"name", "spmscand"},
+          {"version", ctx.version},
+          {"driver",
+           {{"name", d.name},
+            {"options", ctx.config.driver_options},
+            {"channels", channels},
+            {"max_update_rate_hz", d.max_update_rate_hz},
+            {"fifo_samples", d.fifo_samples},
+            {"has_true_position", d.has_true_position}}},
+          {"rt",
+           {{"sched_fifo", rt.sched_fifo},
+            {"sched_reason", rt.sched_reason},
+            {"memory_locked", rt.memory_locked},
+            {"memory_reason", rt.memory_reason},
+            {"rt_priority", setup.rt_priority},
+            {"cpu", setup.cpu}}},
+          {"sample_rate_hz", setup.sample_rate_hz},
+          {"period_s", setup.period_s},
+          {"config_source", ctx.config.source},
+          {"voltage_reference", ctx.config.voltage_reference},
+          {"socket_path", ctx.config.api.socket_path},
+          {"state_dir", ctx.config.state_dir},
+          {"uptime_s", uptime}};
+}
+
+}  // namespace
+
+json status_json(const Context& ctx) {
+  const engine::Status s = ctx.engine.status();
+  const DriftStatus& d = s.drift;
+  json true_position = nullptr;
+  if (s.has_true_position) true_position = {{"x_nm", s.true_x_nm}, {"y_nm", s.true_y_nm}};
+  return {
+      {"state", engine::state_name(s.state)},
+      {"fault",
+       {{"latched", s.fault != engine::Fault::kNone}, {"text", engine::fault_text(s.fault)}}},
+      {"heartbeat", s.heartbeat},
+      {"samples", s.samples},
+      {"overruns", s.overruns},
+      {"underrun_samples", s.underrun_samples},
+      {"settings_version", s.settings_version},
+      {"wake_latency", latency_json(s)},
+      {"stage_times", {{"last", stage_json(s.stage_last)}, {"max", stage_json(s.stage_max)}}},
+      {"sched_fifo", s.sched_fifo},
+      {"memory_locked", s.memory_locked},
+      {"outputs",
+       {{"x_V", s.output_V[0]},
+        {"y_V", s.output_V[1]},
+        {"z_V", s.output_V[2]},
+        {"amplifier_enable", s.amplifier_enable},
+        {"parked", s.parked}}},
+      {"targets", {{"x_nm", s.target_x_nm}, {"y_nm", s.target_y_nm}}},
+      {"true_position", true_position},
+      {"scan", {{"frame", s.frame}, {"line", s.line}, {"progress", s.frame_progress}}},
+      {"drift",
+       {{"components",
+         {{"user", pair_json(d.components.user)},
+          {"thermal", pair_json(d.components.thermal)},
+          {"image", pair_json(d.components.image)}}},
+        {"requested", pair_json(d.requested)},
+        {"applied", pair_json(d.applied)},
+        {"saturated", {{"x", d.saturated_x}, {"y", d.saturated_y}}}}},
+      {"hce",
+       {{"enabled", s.hce_enabled}, {"blend", s.hce_blend}, {"memory_valid", s.memory_valid}}},
+      {"clamped_samples", s.clamped_samples},
+      {"slew_limited_samples", s.slew_limited_samples},
+  };
+}
+
+void register_info(rpc::Server& server, Context& ctx) {
+  add(server, ctx, "server.info", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return info_json(c);
+  });
+  add(server, ctx, "status.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return status_json(c);
+  });
+  server.set_status_source([&ctx] { return status_json(ctx); });
+}
+
+}  // namespace spmscan::api

@@ -1,0 +1,93 @@
+// scan_methods.cpp: scan.start/stop/pause/resume, scan.frame.*, scan.mode.*, move.to.
+#include <numbers>
+
+#include "api/handlers.hpp"
+#include "api/settings_json.hpp"
+
+namespace spmscan::api {
+
+using nlohmann::json;
+
+namespace {
+
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+// A state command of the engine: no params, true when accepted.
+void add_command(rpc::Server& server, Context& ctx, const std::string& name,
+                 Result<bool> (engine::Engine::*command)()) {
+  add(server, ctx, name, [command](const json& params, Context& c) {
+    params_of(params).finish();
+    auto r = (c.engine.*command)();
+    if (!r) refused(r.error());
+    return json(true);
+  });
+}
+
+json frame_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);  // an object or nothing
+  read_frame(params.is_null() ? json::object() : params, "", c.engine.setup().sample_rate_hz, next);
+  const json frame = frame_json(next);
+  json reply = commit(c, next, {{"frame", frame}});
+  reply["frame"] = frame;
+  return reply;
+}
+
+json mode_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);
+  read_mode(params.is_null() ? json::object() : params, "", next.trajectory);
+  const json mode = mode_json(next.trajectory);
+  json reply = commit(c, next, {{"mode", mode}});
+  reply["mode"] = mode;
+  return reply;
+}
+
+json move_to(const json& params, Context& c) {
+  config::Fields f = params_of(params);
+  engine::MoveRequest m;
+  config::required(f, "x_nm", "a number (sample x, nm)");
+  config::required(f, "y_nm", "a number (sample y, nm)");
+  f.number("x_nm", m.x_nm, -1e9, 1e9, "nm");
+  f.number("y_nm", m.y_nm, -1e9, 1e9, "nm");
+  f.positive("speed_nm_s", m.speed_nm_s, 1e12, "nm/s");
+  double approach_deg = 0;
+  f.number("approach_deg", approach_deg, -360, 360, "°");
+  m.approach_rad = approach_deg * kRadPerDeg;
+  f.number("approach_nm", m.approach_nm, 0, 1e9, "nm");
+  f.number("settle_s", m.settle_s, 0, 3600, "s");
+  f.finish();
+  auto r = c.engine.move_to(m);
+  if (!r) {
+    // The engine names x_nm when the path leaves the compensable range of the loops.
+    if (r.error().field == "x_nm") {
+      ParamError e = r.error();
+      e.field = "/x_nm";
+      throw rpc::to_rpc_error(e, rpc::code::kRange);
+    }
+    refused(r.error());
+  }
+  return json(true);
+}
+
+}  // namespace
+
+void register_scan(rpc::Server& server, Context& ctx) {
+  add_command(server, ctx, "scan.start", &engine::Engine::scan_start);
+  add_command(server, ctx, "scan.stop", &engine::Engine::scan_stop);
+  add_command(server, ctx, "scan.pause", &engine::Engine::scan_pause);
+  add_command(server, ctx, "scan.resume", &engine::Engine::scan_resume);
+  add(server, ctx, "scan.frame.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return frame_json(c.engine.settings());
+  });
+  add(server, ctx, "scan.frame.set", frame_set);
+  add(server, ctx, "scan.mode.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return mode_json(c.engine.settings().trajectory);
+  });
+  add(server, ctx, "scan.mode.set", mode_set);
+  add(server, ctx, "move.to", move_to);
+}
+
+}  // namespace spmscan::api

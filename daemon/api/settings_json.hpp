@@ -1,0 +1,67 @@
+// settings_json.hpp: engine::Settings sections ↔ the JSON objects of the config and the API.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "config/config.hpp"
+#include "engine/settings.hpp"
+
+namespace spmscan::api {
+
+// Every read_* applies the members present in `j` to `out` (partial update: absent members keep
+// their values) and throws config::FieldError naming the JSON path (`path` prefixes it), the
+// value and the allowed range. Angles are degrees in JSON, radians inside.
+
+/// The frame: centre_x_nm, centre_y_nm, size_x_nm, size_y_nm, angle_deg, pixels_per_line, lines,
+/// line_rate_hz or tip_speed_nm_s, backward_speed_ratio, overscan. `sample_rate_hz` is the
+/// engine's, for the raster's own timing check.
+void read_frame(const nlohmann::json& j, const std::string& path, double sample_rate_hz,
+                engine::Settings& out);
+nlohmann::json frame_json(const engine::Settings& s);  ///< the frame object
+
+/// The scan mode: mode and the TrajectoryConfig options of the modes.
+void read_mode(const nlohmann::json& j, const std::string& path, TrajectoryConfig& out);
+nlohmann::json mode_json(const TrajectoryConfig& t);  ///< the mode object
+
+/// The window's calibration matrix, sample plane and the Z drive of the plane term.
+void read_window(const nlohmann::json& j, const std::string& path, engine::Settings& out);
+nlohmann::json window_json(const engine::Settings& s);  ///< the window object
+
+/// The user drift: velocity_nm_s {x, y}, and offset_nm {x, y} (a one-knot table at t = 0) or
+/// table [{t_s, x_nm, y_nm}, …].
+void read_drift(const nlohmann::json& j, const std::string& path, UserDriftConfig& out);
+nlohmann::json drift_json(const UserDriftConfig& d);  ///< {velocity_nm_s, table}
+
+/// Limits: x, y, z {min_V, max_V, slew_V_per_s, park_V}, centre_slew_nm_s, size_slew_nm_s,
+/// rotation_slew_deg_s.
+void read_limits(const nlohmann::json& j, const std::string& path, engine::Limits& out);
+nlohmann::json limits_json(const engine::Limits& l);  ///< the limits object
+
+/// Refuses (FieldError) limits wider than `hard` anywhere, naming the field and the hard limit.
+void check_within(const engine::Limits& l, const engine::Limits& hard, const std::string& path);
+/// `l` narrowed to `hard` where it exceeds it; each change is described in `notes`.
+engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
+                        std::vector<std::string>* notes);
+
+/// The compulsory correction: slew_V_per_s, settle_s, error_per_open_span.
+void read_correction(const nlohmann::json& j, const std::string& path, CorrectionParams& out);
+nlohmann::json correction_json(const CorrectionParams& c);  ///< the correction object
+
+/// A loop object of docs/loop-schema.md (plain loops only) that the HCE can invert.
+LoopParams read_loop(const nlohmann::json& j, const std::string& path);
+
+/// A model profile: x, y (loop objects), minor_split_exponent, description.
+void read_profile(const nlohmann::json& j, const std::string& path, config::ModelProfile& out);
+nlohmann::json profile_json(const config::ModelProfile& p);  ///< the profile object
+
+/// The model in use: x, y, hce_enabled, minor_split_exponent (and the profile's name).
+void read_model(const nlohmann::json& j, const std::string& path, engine::Settings& out);
+nlohmann::json model_json(const engine::Settings& s);  ///< the model object
+
+/// Minor-loop split exponent range (HceOptions).
+inline constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
+
+}  // namespace spmscan::api

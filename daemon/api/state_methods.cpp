@@ -1,0 +1,93 @@
+// state_methods.cpp: drift.*, limits.*, state.reset, fault.reset and emergency_stop.
+#include "api/handlers.hpp"
+#include "api/settings_json.hpp"
+
+namespace spmscan::api {
+
+using nlohmann::json;
+
+namespace {
+
+json pair_json(const AxisNm& a) {
+  return {{"x", a.x}, {"y", a.y}};
+}
+
+json drift_reply(const Context& c) {
+  json j = drift_json(c.engine.settings().drift);
+  const DriftStatus d = c.engine.status().drift;
+  j["components"] = {{"user", pair_json(d.components.user)},
+                     {"thermal", pair_json(d.components.thermal)},
+                     {"image", pair_json(d.components.image)}};
+  j["requested"] = pair_json(d.requested);
+  j["applied"] = pair_json(d.applied);
+  j["saturated"] = {{"x", d.saturated_x}, {"y", d.saturated_y}};
+  return j;
+}
+
+json drift_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);
+  read_drift(params.is_null() ? json::object() : params, "", next.drift);
+  json reply = commit(c, next, {{"drift", drift_json(next.drift)}});
+  reply["drift"] = drift_json(next.drift);
+  return reply;
+}
+
+json limits_reply(const Context& c) {
+  return {{"limits", limits_json(c.engine.settings().limits)},
+          {"hard", limits_json(c.config.hard_limits)}};
+}
+
+json limits_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);
+  read_limits(params.is_null() ? json::object() : params, "", next.limits);
+  check_within(next.limits, c.config.hard_limits, "");
+  json reply = commit(c, next, {{"limits", limits_json(next.limits)}});
+  reply.update(limits_reply(c));
+  return reply;
+}
+
+// Back to the config's defaults: the engine first (it may refuse, e.g. a different model while
+// scanning), then the file goes.
+json state_reset(const json& params, Context& c) {
+  params_of(params).finish();
+  engine::Settings next = c.config.defaults;
+  next.limits = c.config.hard_limits;
+  json reply = commit(c, next, json::object());
+  auto removed = c.persistence.reset();
+  if (!removed) reply["save_error"] = removed.error().message();
+  return reply;
+}
+
+}  // namespace
+
+void register_state(rpc::Server& server, Context& ctx) {
+  add(server, ctx, "drift.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return drift_reply(c);
+  });
+  add(server, ctx, "drift.set", drift_set);
+  add(server, ctx, "limits.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return limits_reply(c);
+  });
+  add(server, ctx, "limits.set", limits_set);
+  add(server, ctx, "state.reset", state_reset);
+  add(server, ctx, "fault.reset", [](const json& params, Context& c) {
+    params_of(params).finish();
+    auto r = c.engine.fault_reset();
+    if (!r) {
+      // No fault latched is a state conflict like any other, not kFault.
+      throw rpc::to_rpc_error(r.error(), rpc::code::kBusy);
+    }
+    return json(true);
+  });
+  add(server, ctx, "emergency_stop", [](const json& params, Context& c) {
+    params_of(params).finish();
+    c.engine.emergency_stop();
+    return json(true);
+  });
+}
+
+}  // namespace spmscan::api

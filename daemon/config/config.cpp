@@ -1,0 +1,185 @@
+// config.cpp: parsing and validation of spmscand's configuration file, every field by JSON path.
+#include "config/config.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "api/settings_json.hpp"
+#include "config/fields.hpp"
+#include "drivers/driver.hpp"
+
+namespace spmscan::config {
+
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kLogLevels = {"trace", "debug",    "info", "warn",
+                                             "error", "critical", "off"};
+
+// $NAME when set and not empty, else "".
+std::string env(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr ? std::string(v) : std::string();
+}
+
+void read_setup(const json& j, engine::EngineSetup& s) {
+  Fields f(j, "/engine");
+  f.number("sample_rate_hz", s.sample_rate_hz, 1e3, 2e5, "Hz");
+  f.number("period_s", s.period_s, 1e-4, 1e-2, "s");
+  f.integer("lead_periods", s.lead_periods, 1, 64);
+  f.integer("rt_priority", s.rt_priority, 0, 99);
+  f.boolean("lock_memory", s.lock_memory);
+  f.integer("cpu", s.cpu, -1, 1023);
+  f.size("stack_bytes", s.stack_bytes, 64 * 1024, 8 * 1024 * 1024);
+  f.number("heartbeat_timeout_s", s.heartbeat_timeout_s, 0.01, 60, "s");
+  f.number("underrun_fault_s", s.underrun_fault_s, 1e-4, 10, "s");
+  f.finish();
+  // A period must hold a whole number of samples for the blocks to tile time exactly.
+  const double per_period = s.sample_rate_hz * s.period_s;
+  if (per_period < 1 || std::abs(per_period - std::round(per_period)) > 1e-6) {
+    refuse("/engine/period_s", s.period_s,
+           "a multiple of 1/sample_rate_hz = " + std::to_string(1.0 / s.sample_rate_hz) + " s",
+           "sample_rate_hz × period_s = " + std::to_string(per_period) +
+               " samples is not a whole number ≥ 1");
+  }
+}
+
+void read_driver(const json& j, DaemonConfig& c) {
+  Fields f(j, "/driver");
+  required(f, "name", "a driver name (" + driver_names() + ")");
+  f.string("name", c.driver);
+  if (make_driver(c.driver) == nullptr) {
+    refuse("/driver/name", c.driver, "one of " + driver_names(), "unknown driver");
+  }
+  if (const json* o = f.object("options")) c.driver_options = *o;
+  f.finish();
+}
+
+void read_api(const json& j, rpc::ServerConfig& a) {
+  Fields f(j, "/api");
+  f.string("socket_path", a.socket_path);
+  f.string("socket_group", a.socket_group);
+  if (const json* tcp = f.object("tcp")) {
+    Fields t(*tcp, "/api/tcp");
+    t.boolean("enabled", a.tcp_enabled);
+    t.string("address", a.tcp_address);
+    int port = a.tcp_port;
+    t.integer("port", port, 1, 65535);
+    a.tcp_port = static_cast<unsigned short>(port);
+    t.finish();
+  }
+  f.size("max_batch", a.max_batch, 1, 4096);
+  f.size("max_line_bytes", a.max_line_bytes, 1024, 64u << 20);
+  f.size("send_queue_messages", a.send_queue_messages, 1, 1u << 16);
+  f.size("max_clients", a.max_clients, 1, 4096);
+  f.number("max_status_rate_hz", a.max_status_rate_hz, 0.1, 1000, "Hz");
+  f.finish();
+}
+
+void read_profiles(const json& j, DaemonConfig& c) {
+  Fields f(j, "/profiles");
+  for (const auto& [name, p] : j.items()) {
+    ModelProfile profile;
+    api::read_profile(p, f.path(name), profile);
+    f.get(name);
+    c.profiles[name] = profile;
+  }
+  if (c.profiles.count("default") == 0) {
+    throw FieldError{ParamError{"/profiles/default", "(missing)", "a model profile object",
+                                "the profile \"default\" must exist"}};
+  }
+}
+
+void read_defaults(const json& j, const engine::EngineSetup& setup, DaemonConfig& c) {
+  Fields f(j, "/defaults");
+  engine::Settings& d = c.defaults;
+  if (const json* v = f.object("frame"))
+    api::read_frame(*v, "/defaults/frame", setup.sample_rate_hz, d);
+  if (const json* v = f.object("mode")) api::read_mode(*v, "/defaults/mode", d.trajectory);
+  if (const json* v = f.object("window")) api::read_window(*v, "/defaults/window", d);
+  if (const json* v = f.object("drift")) api::read_drift(*v, "/defaults/drift", d.drift);
+  if (const json* v = f.object("correction")) {
+    api::read_correction(*v, "/defaults/correction", d.correction);
+  }
+  f.boolean("hce_enabled", d.hce_enabled);
+  std::vector<std::string> names;
+  for (const auto& [name, p] : c.profiles)
+    names.push_back(name);
+  f.string("profile", d.profile, names);
+  f.finish();
+  const ModelProfile& p = c.profiles.at(d.profile);
+  d.loops = p.loops;
+  d.hce = p.hce;
+  d.trajectory.frame.sample_rate_hz = setup.sample_rate_hz;
+  d.limits = c.hard_limits;
+}
+
+DaemonConfig read_config(const json& j) {
+  DaemonConfig c;
+  Fields f(j, "");
+  if (const json* v = f.object("engine")) read_setup(*v, c.setup);
+  if (const json* v = f.object("driver")) read_driver(*v, c);
+  f.string("voltage_reference", c.voltage_reference, {"amplifier_input", "amplifier_output"});
+  if (const json* v = f.object("limits")) api::read_limits(*v, "/limits", c.hard_limits);
+  const json* profiles = f.object("profiles");
+  if (profiles == nullptr) {
+    throw FieldError{ParamError{"/profiles", "(missing)", "an object of model profiles",
+                                "the profile \"default\" must exist"}};
+  }
+  read_profiles(*profiles, c);
+  if (const json* v = f.object("defaults")) {
+    read_defaults(*v, c.setup, c);
+  } else {
+    read_defaults(json::object(), c.setup, c);
+  }
+  if (const json* v = f.object("api")) read_api(*v, c.api);
+  f.string("state_dir", c.state_dir);
+  f.string("log_level", c.log_level, kLogLevels);
+  f.finish();
+  // Where the files live: the config, else systemd's directories, else the FHS defaults.
+  if (c.api.socket_path.empty()) {
+    const std::string runtime = env("RUNTIME_DIRECTORY");
+    c.api.socket_path =
+        (runtime.empty() ? std::string("/run/spmscand") : runtime) + "/spmscand.sock";
+  }
+  if (c.state_dir.empty()) {
+    const std::string state = env("STATE_DIRECTORY");
+    c.state_dir = state.empty() ? std::string("/var/lib/spmscand") : state;
+  }
+  return c;
+}
+
+}  // namespace
+
+Result<DaemonConfig> parse(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return ParamError{source, "(not JSON)", "a JSON object", e.what()};
+  }
+  try {
+    DaemonConfig c = read_config(j);
+    c.source = source;
+    return c;
+  } catch (const FieldError& e) {
+    ParamError err = e.error;
+    err.reason = err.reason.empty() ? "in " + source : err.reason + "; in " + source;
+    return err;
+  }
+}
+
+Result<DaemonConfig> load(const std::string& path) {
+  if (path.empty()) return parse(embedded_default(), "(embedded default)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return ParamError{"config", path, "a readable file", "cannot open"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return ParamError{"config", path, "a readable file", "read error"};
+  return parse(text.str(), path);
+}
+
+}  // namespace spmscan::config

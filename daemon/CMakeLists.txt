@@ -8,24 +8,15 @@ function(spmscan_daemon_lib name)
     file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
     list(APPEND sources ${found})
   endforeach()
-  if(sources)
-    add_library(${name} STATIC ${sources})
-    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} PUBLIC ${ARG_LINK})
-  else()  # headers only so far
-    set(${name}_headers_only TRUE PARENT_SCOPE)
-    add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} INTERFACE ${ARG_LINK})
-  endif()
+  add_library(${name} STATIC ${sources})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_LINK})
 endfunction()
 
 # spmscan_engine: the real-time engine (RT thread, snapshots, pipeline, faults).
 spmscan_daemon_lib(spmscan_engine FOLDERS engine
                    LINK spmscan_drivers spmscan_hce spmscan_scan spmscan_rt Threads::Threads)
-if(NOT spmscan_engine_headers_only)
-  target_compile_options(spmscan_engine PRIVATE -fno-math-errno)
-endif()
+target_compile_options(spmscan_engine PRIVATE -fno-math-errno)
 
 # spmscan_rpc: JSON-RPC 2.0 server on Boost.Asio (Unix socket, optional TCP).
 spmscan_daemon_lib(spmscan_rpc FOLDERS rpc
@@ -35,10 +26,12 @@ spmscan_daemon_lib(spmscan_rpc FOLDERS rpc
 spmscan_daemon_lib(spmscan_service FOLDERS config api
                    LINK spmscan_engine spmscan_rpc spmscan_schema spmscan_fit)
 
-# spmscand: the system service (signals, systemd notify, logging, main).
-file(GLOB SPMSCAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  add_executable(spmscand main.cpp ${SPMSCAND_SOURCES})
-  target_link_libraries(spmscand PRIVATE spmscan_service spdlog::spdlog PkgConfig::SYSTEMD)
-  install(TARGETS spmscand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-endif()
+# spmscan_shell: the service shell (signals, systemd notify, logging, the app that wires it).
+spmscan_daemon_lib(spmscan_shell FOLDERS service
+                   LINK spmscan_service spdlog::spdlog PkgConfig::SYSTEMD)
+target_compile_definitions(spmscan_shell PRIVATE SPMSCAN_VERSION="${PROJECT_VERSION}")
+
+# spmscand: the system service.
+add_executable(spmscand main.cpp)
+target_link_libraries(spmscand PRIVATE spmscan_shell)
+install(TARGETS spmscand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -36,6 +36,13 @@ struct RpcError {
   nlohmann::json data = nullptr;  ///< optional structured detail (e.g. {"field": "/x", …})
 };
 
+/// An RpcError from a rejected parameter: its message ("/x = 5 is invalid: allowed …") and a
+/// data object {"field", "value", "allowed"} a client can act on.
+inline RpcError to_rpc_error(const ParamError& e, int error_code = code::kInvalidParams) {
+  return RpcError{error_code, e.message(),
+                  nlohmann::json{{"field", e.field}, {"value", e.value}, {"allowed", e.allowed}}};
+}
+
 /// Who is calling (for subscriptions and logging).
 struct CallContext {
   std::uint64_t client_id = 0;
@@ -43,6 +50,22 @@ struct CallContext {
 
 /// A method: params (object, array or null) → result; throws RpcError to refuse.
 using Handler = std::function<nlohmann::json(const nlohmann::json& params, CallContext& ctx)>;
+
+/// What happened to a client connection, reported to the caller's callback for logging.
+enum class ClientEvent : std::uint8_t {
+  kConnected,    ///< accepted
+  kClosed,       ///< the client closed, or the server did
+  kDropped,      ///< its send queue overflowed: it does not read its replies
+  kRefused,      ///< max_clients reached: closed at once
+  kLineTooLong,  ///< a request line exceeded max_line_bytes: parse error sent, then closed
+  kError,        ///< accept, socket or status-source failure (detail says which)
+};
+const char* client_event_name(ClientEvent e);  ///< "connected", "closed", …
+
+/// Receives client events (on the API thread): the client id (0 when none), what happened, and
+/// a detail text ("unix", "send queue full: 256 messages", the error text).
+using ClientEventCallback =
+    std::function<void(std::uint64_t client_id, ClientEvent event, const std::string& detail)>;
 
 /// Server settings (the config's "api" object).
 struct ServerConfig {
@@ -59,9 +82,11 @@ struct ServerConfig {
   double max_status_rate_hz = 50.0;       ///< highest status.subscribe rate
 };
 
-/// The JSON-RPC server. Runs on the caller's io_context (one API thread). Built-in methods:
-/// status.subscribe {"rate_hz": r} (push "status.update" notifications whose params hold only
-/// the fields that changed since the last push, the first push holding all) and
+/// The JSON-RPC server. Runs on the caller's io_context (one API thread); every member is called
+/// on that thread (or while it does not run). Built-in methods: status.subscribe {"rate_hz": r}
+/// (push "status.update" notifications whose params are a top-level JSON merge patch (RFC 7386)
+/// from the client's last push: the members whose value changed, nested values compared and
+/// sent whole, removed members as null; the first push after a subscribe holds all) and
 /// status.unsubscribe. A client that does not read its replies is dropped, never allowed to
 /// stall the others.
 class Server {
@@ -74,17 +99,20 @@ class Server {
   void add_method(const std::string& name, Handler h);
   /// The status object pushed to subscribers (called on the API thread at the push rate).
   void set_status_source(std::function<nlohmann::json()> source);
+  /// Where client events go (connections, drops, refusals) for the caller to log.
+  void on_client_event(ClientEventCallback callback);
 
   /// Binds and listens (removes a stale socket file first); error text names the path.
   Result<bool> listen();
   /// Stops accepting and closes every client; removes the socket file.
   void close();
 
-  /// Handles one request line and returns the reply line ("" for notifications); the same
-  /// code path the sockets use, for tests.
+  /// Handles one request line and returns the reply line without its newline ("" when no reply
+  /// is due: notifications); the same code path the sockets use, for tests.
   std::string handle_line(const std::string& line, CallContext& ctx);
 
-  std::size_t clients() const;  ///< connected clients
+  std::size_t clients() const;            ///< connected clients
+  std::uint64_t dropped_clients() const;  ///< clients dropped for a full send queue, since start
 
  private:
   struct Impl;

@@ -1,0 +1,308 @@
+// server.cpp: JSON-RPC 2.0 over line-delimited JSON on a Unix socket (and TCP when configured).
+#include "rpc/server.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include <unistd.h>
+
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "rpc/dispatch.hpp"
+#include "rpc/session.hpp"
+#include "rpc/socket_file.hpp"
+
+namespace spmscan::rpc {
+
+namespace asio = boost::asio;
+using nlohmann::json;
+
+const char* client_event_name(ClientEvent e) {
+  switch (e) {
+    case ClientEvent::kConnected:
+      return "connected";
+    case ClientEvent::kClosed:
+      return "closed";
+    case ClientEvent::kDropped:
+      return "dropped";
+    case ClientEvent::kRefused:
+      return "refused";
+    case ClientEvent::kLineTooLong:
+      return "line too long";
+    case ClientEvent::kError:
+      return "error";
+  }
+  return "?";
+}
+
+namespace {
+
+/// A number printed the way a user typed it ("10", "0.5").
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// status.subscribe's rate: params absent, {} or {"rate_hz": r} with 0 < r ≤ max.
+double subscribe_rate(const json& params, double max_rate_hz) {
+  const double default_rate = std::min(10.0, max_rate_hz);
+  if (params.is_null() || (params.is_array() && params.empty())) return default_rate;
+  if (!params.is_object()) {
+    throw RpcError{code::kInvalidParams, "/params must be an object {\"rate_hz\": r}"};
+  }
+  for (const auto& [key, value] : params.items()) {
+    if (key != "rate_hz") {
+      throw RpcError{code::kInvalidParams,
+                     "/" + key + " is not a parameter of status.subscribe (allowed: rate_hz)"};
+    }
+  }
+  if (!params.contains("rate_hz")) return default_rate;
+  const json& r = params["rate_hz"];
+  const std::string allowed = "0 < rate_hz <= max_status_rate_hz = " + number_text(max_rate_hz);
+  if (!r.is_number() || !std::isfinite(r.get<double>()) || r.get<double>() <= 0 ||
+      r.get<double>() > max_rate_hz) {
+    throw to_rpc_error(ParamError{"/rate_hz", r.dump(), allowed, ""});
+  }
+  return r.get<double>();
+}
+
+}  // namespace
+
+struct Server::Impl : SessionHost {
+  Impl(asio::io_context& io_context, const ServerConfig& config)
+      : io(io_context),
+        cfg(config),
+        dispatcher(config.max_batch),
+        unix_acceptor(io_context),
+        tcp_acceptor(io_context) {}
+
+  std::string dispatch(const std::string& line, CallContext& ctx) override {
+    return dispatcher.handle_line(line, ctx);
+  }
+  json status() override {
+    if (!status_source) throw std::runtime_error("the server has no status source");
+    return status_source();
+  }
+  void session_event(std::uint64_t id, ClientEvent event, const std::string& detail) override {
+    if (event == ClientEvent::kDropped) ++dropped;
+    report(id, event, detail);
+  }
+  void session_closed(std::uint64_t id) override { sessions.erase(id); }
+
+  void report(std::uint64_t id, ClientEvent event, const std::string& detail) const {
+    if (on_event) on_event(id, event, detail);
+  }
+
+  std::shared_ptr<Session> session(const CallContext& ctx, const char* method) const {
+    const auto it = sessions.find(ctx.client_id);
+    if (it == sessions.end()) {
+      throw RpcError{code::kInvalidRequest, std::string(method) + " needs a socket connection"};
+    }
+    return it->second;
+  }
+
+  void add_builtins() {
+    dispatcher.add("status.subscribe", [this](const json& params, CallContext& ctx) {
+      const double rate = subscribe_rate(params, cfg.max_status_rate_hz);
+      if (!status_source) {
+        throw RpcError{code::kInternal, "status.subscribe: the server has no status source"};
+      }
+      session(ctx, "status.subscribe")->subscribe(rate);
+      return json{{"subscribed", true}, {"rate_hz", rate}};
+    });
+    dispatcher.add("status.unsubscribe", [this](const json& params, CallContext& ctx) {
+      if (!params.is_null() && !params.empty()) {
+        throw RpcError{code::kInvalidParams, "status.unsubscribe takes no params"};
+      }
+      const bool was = session(ctx, "status.unsubscribe")->unsubscribe();
+      return json{{"subscribed", false}, {"was_subscribed", was}};
+    });
+  }
+
+  Result<bool> open_unix() {
+    if (auto r = prepare_socket_path(cfg.socket_path); !r) return r;
+    auto& acceptor = unix_acceptor;
+    boost::system::error_code ec, ignored;
+    const asio::local::stream_protocol::endpoint endpoint(cfg.socket_path);
+    acceptor.open(endpoint.protocol(), ec);
+    if (!ec) acceptor.bind(endpoint, ec);
+    if (ec) {
+      acceptor.close(ignored);
+      return ParamError{"/api/socket_path", "\"" + cfg.socket_path + "\"",
+                        "a path the daemon may create", "bind: " + ec.message()};
+    }
+    socket_file = file_id(cfg.socket_path);
+    // Mode and group before listen(): nobody can connect to a socket that is not listening.
+    auto access = set_socket_access(cfg.socket_path, cfg.socket_mode, cfg.socket_group);
+    if (access) acceptor.listen(asio::socket_base::max_listen_connections, ec);
+    if (!access || ec) {
+      acceptor.close(ignored);
+      remove_socket_file();
+      if (!access) return access;
+      return ParamError{"/api/socket_path", "\"" + cfg.socket_path + "\"",
+                        "a path the daemon may listen on", "listen: " + ec.message()};
+    }
+    return true;
+  }
+
+  Result<bool> open_tcp() {
+    boost::system::error_code ec, ignored;
+    const auto address = asio::ip::make_address(cfg.tcp_address, ec);
+    if (ec) {
+      return ParamError{"/api/tcp_address", "\"" + cfg.tcp_address + "\"",
+                        "an IPv4 or IPv6 address (loopback: 127.0.0.1 or ::1)", ec.message()};
+    }
+    const asio::ip::tcp::endpoint endpoint(address, cfg.tcp_port);
+    auto& acceptor = tcp_acceptor;
+    acceptor.open(endpoint.protocol(), ec);
+    if (!ec) acceptor.set_option(asio::socket_base::reuse_address(true), ec);
+    if (!ec) acceptor.bind(endpoint, ec);
+    if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
+    if (ec) {
+      acceptor.close(ignored);
+      return ParamError{"/api/tcp_port", std::to_string(cfg.tcp_port),
+                        "a free port the daemon may bind",
+                        cfg.tcp_address + ":" + std::to_string(cfg.tcp_port) + ": " + ec.message()};
+    }
+    return true;
+  }
+
+  /// Removes the socket file if it is still the one we bound (a successor may own the path).
+  void remove_socket_file() {
+    const FileId now = file_id(cfg.socket_path);
+    if (socket_file.valid && now.valid && now.dev == socket_file.dev &&
+        now.ino == socket_file.ino) {
+      ::unlink(cfg.socket_path.c_str());
+    }
+    socket_file = {};
+  }
+
+  template <class Acceptor>
+  void accept(Acceptor& acceptor, const char* kind) {
+    acceptor.async_accept([this, &acceptor, kind, token = std::weak_ptr<int>(alive)](
+                              const boost::system::error_code& ec,
+                              typename Acceptor::protocol_type::socket peer) {
+      if (token.expired() || ec == asio::error::operation_aborted || !acceptor.is_open()) return;
+      if (ec) {
+        // Out of descriptors or similar: say so and retry shortly rather than spin.
+        report(0, ClientEvent::kError, std::string(kind) + " accept: " + ec.message());
+        auto retry = std::make_shared<asio::steady_timer>(io, std::chrono::milliseconds(100));
+        retry->async_wait([this, &acceptor, kind, token, retry](const boost::system::error_code&) {
+          if (!token.expired() && acceptor.is_open()) accept(acceptor, kind);
+        });
+        return;
+      }
+      if constexpr (std::is_same_v<Acceptor, asio::ip::tcp::acceptor>) {
+        boost::system::error_code ignored;
+        peer.set_option(asio::ip::tcp::no_delay(true), ignored);
+      }
+      admit(Session::Socket(std::move(peer)), kind);
+      accept(acceptor, kind);
+    });
+  }
+
+  void admit(Session::Socket socket, const char* kind) {
+    if (sessions.size() >= cfg.max_clients) {
+      boost::system::error_code ignored;
+      socket.close(ignored);
+      report(0, ClientEvent::kRefused,
+             std::string(kind) + ": max_clients = " + std::to_string(cfg.max_clients) + " reached");
+      return;
+    }
+    const std::uint64_t id = next_id++;
+    auto s = std::make_shared<Session>(std::move(socket), id, cfg.max_line_bytes,
+                                       cfg.send_queue_messages, *this);
+    sessions.emplace(id, s);
+    report(id, ClientEvent::kConnected, kind);
+    s->start();
+  }
+
+  void close_all() {
+    boost::system::error_code ignored;
+    // The acceptors stay (closed): a completed accept still queued must find them.
+    if (unix_acceptor.is_open()) {
+      unix_acceptor.close(ignored);
+      remove_socket_file();
+    }
+    tcp_acceptor.close(ignored);
+    auto closing = std::move(sessions);
+    sessions.clear();
+    for (auto& [id, s] : closing)
+      s->close(ClientEvent::kClosed, "server closing");
+  }
+
+  asio::io_context& io;
+  ServerConfig cfg;
+  Dispatcher dispatcher;
+  std::function<json()> status_source;
+  ClientEventCallback on_event;
+  asio::local::stream_protocol::acceptor unix_acceptor;
+  asio::ip::tcp::acceptor tcp_acceptor;
+  FileId socket_file;
+  std::map<std::uint64_t, std::shared_ptr<Session>> sessions;
+  std::uint64_t next_id = 1;
+  std::uint64_t dropped = 0;
+  std::shared_ptr<int> alive =
+      std::make_shared<int>(0);  // accept handlers outliving us see it gone
+};
+
+Server::Server(asio::io_context& io, const ServerConfig& cfg)
+    : impl_(std::make_unique<Impl>(io, cfg)) {
+  impl_->add_builtins();
+}
+
+Server::~Server() {
+  close();
+}
+
+void Server::add_method(const std::string& name, Handler h) {
+  impl_->dispatcher.add(name, std::move(h));
+}
+
+void Server::set_status_source(std::function<json()> source) {
+  impl_->status_source = std::move(source);
+}
+
+void Server::on_client_event(ClientEventCallback callback) {
+  impl_->on_event = std::move(callback);
+}
+
+Result<bool> Server::listen() {
+  if (impl_->unix_acceptor.is_open()) {
+    return ParamError{"/api/socket_path", "\"" + impl_->cfg.socket_path + "\"",
+                      "one listen() per server", "already listening"};
+  }
+  if (auto r = impl_->open_unix(); !r) return r;
+  if (impl_->cfg.tcp_enabled) {
+    if (auto r = impl_->open_tcp(); !r) {
+      impl_->close_all();  // all or nothing
+      return r;
+    }
+  }
+  impl_->accept(impl_->unix_acceptor, "unix");
+  if (impl_->tcp_acceptor.is_open()) impl_->accept(impl_->tcp_acceptor, "tcp");
+  return true;
+}
+
+void Server::close() {
+  impl_->close_all();
+}
+
+std::string Server::handle_line(const std::string& line, CallContext& ctx) {
+  return impl_->dispatcher.handle_line(line, ctx);
+}
+
+std::size_t Server::clients() const {
+  return impl_->sessions.size();
+}
+
+std::uint64_t Server::dropped_clients() const {
+  return impl_->dropped;
+}
+
+}  // namespace spmscan::rpc

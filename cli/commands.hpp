@@ -1,8 +1,9 @@
-// commands.hpp: registration of the `spmscan loop` subcommands on the CLI11 command tree.
+// commands.hpp: registration of the `spmscan loop` and client subcommands on the CLI11 tree.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
+#include "client_command.hpp"
 #include "loop_args.hpp"
 
 namespace spmscan::cli {
@@ -17,5 +18,15 @@ void add_loop_plot(CLI::App& loop, const LoopArgs& args);
 void add_loop_fit(CLI::App& loop, const LoopArgs& args);
 /// `spmscan loop compensate`: drive voltages for a trajectory through the HCE, as CSV.
 void add_loop_compensate(CLI::App& loop, const LoopArgs& args);
+
+/// The client subcommands of spmscand (info, status, scan, move, model, drift, limits, state,
+/// fault, estop, call); each leaves its exit status in `run`.
+void add_client_commands(CLI::App& app, ClientRun& run);
+/// `spmscan scan …` and `spmscan move`.
+void add_scan_commands(CLI::App& app, ClientRun& run);
+/// `spmscan model …`.
+void add_model_commands(CLI::App& app, ClientRun& run);
+/// `spmscan drift …` and `spmscan limits …`.
+void add_settings_commands(CLI::App& app, ClientRun& run);
 
 }  // namespace spmscan::cli

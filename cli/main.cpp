@@ -11,11 +11,28 @@ namespace {
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr std::size_t kHelpColumn = 30;
+constexpr int kRpcInvalidParams = -32602;
 
 constexpr const char* kTopFooter =
     R"(Exit codes: 0 success; 1 failure (e.g. an output file cannot be written); 2 invalid input,
 with one line on stderr naming the field, its value and the allowed range, e.g.
   spmscan: invalid loop parameter /m = 2: allowed an odd integer 1 … 99)";
+
+constexpr const char* kClientFooter =
+    R"(Client commands (info, status, scan, move, model, drift, limits, state, fault, estop, call)
+talk to spmscand over its socket (--socket PATH, else $SPMSCAN_SOCKET, else
+$RUNTIME_DIRECTORY/spmscand.sock, else /run/spmscand/spmscand.sock) and print aligned
+key/value lines, or the raw result with --json. An error reply prints
+  error -32602: /size_x_nm = -5: allowed a number > 0 nm
+on stderr and exits 2 for invalid params (-32602), 1 for any other error or a failed
+connection; `scan start --wait` ended by Ctrl-C exits 130.
+
+Examples:
+  spmscan status --watch
+  spmscan scan frame set --size-x-nm 500 --angle-deg 30
+  spmscan scan start --wait --frames 2
+  spmscan model fit --axis x --csv loop.csv --apply
+  spmscan call scan.mode.set '{"mode": "spiral", "spiral_turns": 16}')";
 
 constexpr const char* kLoopFooter =
     R"(The loop (2020:13):  x(α) = â·cos^m(α + Δα1) + b̂x·sin^n(α + Δα2) + x0
@@ -107,6 +124,12 @@ int main(int argc, char** argv) {
   spmscan::cli::add_loop_compensate(*loop, args);
   loop->footer(kLoopFooter);  // set after the subcommands, which would inherit it
 
+  // The client commands inherit the client footer; the top help shows both.
+  app.footer(kClientFooter);
+  spmscan::cli::ClientRun client;
+  spmscan::cli::add_client_commands(app, client);
+  app.footer(std::string(kTopFooter) + "\n\n" + kClientFooter);
+
   try {
     app.parse(argc, argv);  // the chosen subcommand's callback runs here
   } catch (const CLI::CallForHelp&) {
@@ -119,9 +142,14 @@ int main(int argc, char** argv) {
     return usage_error(std::string(e.what()) + " (see spmscan --help)");
   } catch (const spmscan::cli::UsageError& e) {
     return usage_error(e.what());
+  } catch (const spmscan::cli::RpcCallError& e) {
+    // The daemon's own message, which names the field by its JSON path; invalid params are
+    // the caller's input, like a usage error.
+    std::cerr << "error " << e.code() << ": " << one_line(e.message()) << "\n";
+    return e.code() == kRpcInvalidParams ? kExitUsage : kExitFailure;
   } catch (const std::exception& e) {
     std::cerr << "spmscan: " << one_line(e.what()) << "\n";
     return kExitFailure;
   }
-  return 0;
+  return client.exit_code;
 }

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libcairo2-dev fonts-dejavu-core
   clang-format
+  systemd python3
 )
 
 missing=()

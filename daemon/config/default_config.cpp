@@ -52,9 +52,9 @@ const char* embedded_default() {
   },
   "profiles": {
     "default": {
-      "description": "the loop identified from the simulated piezo (sim driver defaults)",
-      "x": { "a": 31.3, "bx": 299.9, "by": 953.9, "m": 1, "n": 5 },
-      "y": { "a": 31.3, "bx": 299.9, "by": 953.9, "m": 1, "n": 5 },
+      "description": "identified by fit_loop from a 1 Hz ±300 V cycle of the sim driver's true displacement",
+      "x": { "a": 31.26, "bx": 299.91, "by": 953.93, "m": 1, "n": 5, "dalpha1_rad": -1.4624, "dalpha2_rad": -0.3873 },
+      "y": { "a": 31.26, "bx": 299.91, "by": 953.93, "m": 1, "n": 5, "dalpha1_rad": -1.4624, "dalpha2_rad": -0.3873 },
       "minor_split_exponent": 1.0
     }
   },

@@ -44,7 +44,7 @@ TEST(Config, EmbeddedDefaultIsValid) {
   EXPECT_DOUBLE_EQ(c.setup.period_s, 1e-3);
   ASSERT_EQ(c.profiles.count("default"), 1u);
   for (const LoopParams& p : c.profiles.at("default").loops) {
-    EXPECT_DOUBLE_EQ(p.a, 31.3);
+    EXPECT_DOUBLE_EQ(p.a, 31.26);
     EXPECT_DOUBLE_EQ(p.bx, 299.9);
     EXPECT_DOUBLE_EQ(p.by, 953.9);
     EXPECT_EQ(p.m, 1);

@@ -193,7 +193,7 @@ TEST(Methods, ModelProfilesSaveSelectDelete) {
   EXPECT_EQ(rig.error("model.profiles", {{"action", "delete"}, {"name", "warm"}})["code"],
             rpc::code::kBusy);
   rig.call("model.profiles", {{"action", "select"}, {"name", "default"}});
-  EXPECT_EQ(rig.call("model.get")["x"]["a"], 31.3);
+  EXPECT_EQ(rig.call("model.get")["x"]["a"], 31.26);
   rig.call("model.profiles", {{"action", "select"}, {"name", "warm"}});
   EXPECT_EQ(rig.call("model.get")["x"]["a"], 25.0);
   rig.call("model.profiles", {{"action", "select"}, {"name", "default"}});
@@ -263,7 +263,7 @@ TEST(Methods, ModelFitIdentifiesTheLoopAndApplies) {
   EXPECT_EQ(r["applied"], true);
   const json m = rig.call("model.get");
   EXPECT_NEAR(m["y"]["a"].get<double>(), 40.0, 0.4);
-  EXPECT_EQ(m["x"]["a"], 31.3);
+  EXPECT_EQ(m["x"]["a"], 31.26);
   const json cap = rig.error("model.fit", {{"axis", "x"},
                                            {"drive_V", std::vector<double>(200001, 0.0)},
                                            {"displacement_nm", std::vector<double>(3, 0.0)}});

@@ -62,8 +62,9 @@ class DaemonTest : public ::testing::Test {
   fs::path stderr_path() const { return dir_ / "stderr.txt"; }
 
   /// The tests' configuration: the shipped config/spmscand.json with the sim driver recording
-  /// every sample into record_path(), at kSampleRateHz, with a lead of several periods so that
-  /// a loaded CI machine does not underrun.
+  /// every sample into record_path(), at kSampleRateHz. This shared VM stalls a thread for up
+  /// to ~160 ms at times (measured), so the tests wake every 10 ms and keep 300 ms of samples
+  /// ahead: they judge the physics, not the latency (bench/ measures that).
   json config() const {
     std::ifstream in(SPMSCAND_CONFIG);
     json c = json::parse(in, nullptr, false);
@@ -72,7 +73,9 @@ class DaemonTest : public ::testing::Test {
       return json::object();
     }
     c["engine"]["sample_rate_hz"] = kSampleRateHz;
-    c["engine"]["lead_periods"] = 8;
+    c["engine"]["period_s"] = 0.01;
+    c["engine"]["lead_periods"] = 30;
+    c["engine"]["underrun_fault_s"] = 1.0;
     c["driver"] = {{"name", "sim"}, {"options", {{"record_path", record_path().string()}}}};
     c["api"]["socket_path"] = socket_path().string();
     return c;

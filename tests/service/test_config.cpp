@@ -45,8 +45,8 @@ TEST(Config, EmbeddedDefaultIsValid) {
   ASSERT_EQ(c.profiles.count("default"), 1u);
   for (const LoopParams& p : c.profiles.at("default").loops) {
     EXPECT_DOUBLE_EQ(p.a, 31.26);
-    EXPECT_DOUBLE_EQ(p.bx, 299.9);
-    EXPECT_DOUBLE_EQ(p.by, 953.9);
+    EXPECT_DOUBLE_EQ(p.bx, 299.91);
+    EXPECT_DOUBLE_EQ(p.by, 953.93);
     EXPECT_EQ(p.m, 1);
     EXPECT_EQ(p.n, 5);
   }

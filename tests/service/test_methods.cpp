@@ -179,7 +179,7 @@ TEST(Methods, StateResetDropsTheFileAndReturnsToTheDefaults) {
 TEST(Methods, ModelProfilesSaveSelectDelete) {
   Rig rig;
   json x = api::model_json(rig.engine->settings())["x"];
-  x["a"] = 25.0;
+  x["a"] = 32.0;  // smaller a moves the saturation drive (2020:23) past the ±300 V limits
   rig.call("model.set", {{"x", x}});
   EXPECT_EQ(rig.call("model.get")["profile_modified"], true);
   rig.call("model.profiles", {{"action", "save"}, {"name", "warm"}, {"description", "330 K"}});
@@ -195,7 +195,7 @@ TEST(Methods, ModelProfilesSaveSelectDelete) {
   rig.call("model.profiles", {{"action", "select"}, {"name", "default"}});
   EXPECT_EQ(rig.call("model.get")["x"]["a"], 31.26);
   rig.call("model.profiles", {{"action", "select"}, {"name", "warm"}});
-  EXPECT_EQ(rig.call("model.get")["x"]["a"], 25.0);
+  EXPECT_EQ(rig.call("model.get")["x"]["a"], 32.0);
   rig.call("model.profiles", {{"action", "select"}, {"name", "default"}});
   rig.call("model.profiles", {{"action", "delete"}, {"name", "warm"}});
   EXPECT_EQ(rig.call("model.profiles", {{"action", "list"}})["profiles"].size(), 1u);
@@ -243,6 +243,7 @@ TEST(Methods, ModelFitIdentifiesTheLoopAndApplies) {
   Rig rig;
   LoopParams truth = rig.cfg.profiles.at("default").loops[0];
   truth.a = 40.0;
+  truth.dalpha1_rad = truth.dalpha2_rad = 0.0;  // the 1995 model has no phase shifts
   const auto loop = Loop::make(truth);
   ASSERT_TRUE(loop.ok());
   json drive = json::array(), displacement = json::array();

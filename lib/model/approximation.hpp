@@ -10,13 +10,13 @@ namespace spmscan {
 
 /// The four error estimates of the 1995 paper over all measured points, each on its own branch.
 struct ApproximationErrors {
-  double max_abs;              ///< Δ = max |y_model − y_measured| (1995:40), in y units
-  double max_rel_percent;      ///< δ = Δ/by·100 % (1995:41)
-  double mean_rel_percent;     ///< ⟨δ⟩ = mean |y_model − y_measured| / (2·by)·100 % (2020:90)
-  double rms;                  ///< σ = √(mean (y_model − y_measured)²) (1995:43), in y units
-  int points;                  ///< how many points were compared
-  int ascending_points;        ///< of them on the ascending branch
-  int beyond_range_points;     ///< points whose x lies outside the model branch's x range
+  double max_abs;           ///< Δ = max |y_model − y_measured| (1995:40), in y units
+  double max_rel_percent;   ///< δ = Δ/by·100 % (1995:41)
+  double mean_rel_percent;  ///< ⟨δ⟩ = mean |y_model − y_measured| / (2·by)·100 % (2020:90)
+  double rms;               ///< σ = √(mean (y_model − y_measured)²) (1995:43), in y units
+  int points;               ///< how many points were compared
+  int ascending_points;     ///< of them on the ascending branch
+  int beyond_range_points;  ///< points whose x lies outside the model branch's x range
 };
 
 /// Errors of curve c against measured points (x[i], y[i]) given in time order. The branch of each

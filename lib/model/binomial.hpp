@@ -9,7 +9,8 @@ constexpr double binomial(int l, int k) {
   if (k < 0 || k > l || l < 0) return 0.0;
   if (k > l - k) k = l - k;
   double r = 1.0;
-  for (int i = 1; i <= k; ++i) r = r * (l - k + i) / i;
+  for (int i = 1; i <= k; ++i)
+    r = r * (l - k + i) / i;
   return r;
 }
 

@@ -9,9 +9,9 @@ namespace spmscan {
 
 /// How a branch value was found.
 enum class BranchStatus {
-  kOk,            ///< x lies on the branch; y is exact to the solver tolerance
-  kBelowRange,    ///< x is below every x of the branch: y of the branch's lowest-x end
-  kAboveRange,    ///< x is above every x of the branch: y of the branch's highest-x end
+  kOk,          ///< x lies on the branch; y is exact to the solver tolerance
+  kBelowRange,  ///< x is below every x of the branch: y of the branch's lowest-x end
+  kAboveRange,  ///< x is above every x of the branch: y of the branch's highest-x end
 };
 
 /// Most roots one branch can have for one x (a non-monotonic branch, e.g. m = 1 near saturation).

@@ -9,21 +9,21 @@ namespace spmscan {
 /// x is the input (drive voltage), y the output (displacement), both in the loop's own units.
 /// The JSON keys of the schema are the member names (see docs/loop-schema.md).
 struct LoopParams {
-  double a = 0.2;              ///< split point: y = 0 at x = ±a (coercivity); a ≥ 0
-  double bx = 0.6;             ///< saturation point, x coordinate; bx > 0
-  double by = 0.8;             ///< saturation point, y coordinate; by > 0
-  int m = 3;                   ///< curvature power of the splitting curve cos^m; odd ≥ 1
-  int n = 3;                   ///< type power of sin^n: 1 Leaf, even Crescent, odd ≥ 3 Classical
-  double dalpha1_rad = 0.0;    ///< phase shift Δα1 of cos^m (2020:13); tilts at the split point
-  double dalpha2_rad = 0.0;    ///< phase shift Δα2 of sin^n (2020:13)
-  double dalpha3_rad = 0.0;    ///< phase shift Δα3 of y (2020:13)
+  double a = 0.2;            ///< split point: y = 0 at x = ±a (coercivity); a ≥ 0
+  double bx = 0.6;           ///< saturation point, x coordinate; bx > 0
+  double by = 0.8;           ///< saturation point, y coordinate; by > 0
+  int m = 3;                 ///< curvature power of the splitting curve cos^m; odd ≥ 1
+  int n = 3;                 ///< type power of sin^n: 1 Leaf, even Crescent, odd ≥ 3 Classical
+  double dalpha1_rad = 0.0;  ///< phase shift Δα1 of cos^m (2020:13); tilts at the split point
+  double dalpha2_rad = 0.0;  ///< phase shift Δα2 of sin^n (2020:13)
+  double dalpha3_rad = 0.0;  ///< phase shift Δα3 of y (2020:13)
   double rotation_theta_rad = 0.0;  ///< tilt by rotation θ, split point kept (2020:14)
   double skew_theta_rad = 0.0;      ///< tilt by skew θ along x (2020:29)
   double skew_kappa_rad = 0.0;      ///< curvature by skew κ along y (2020:30)
-  double x0 = 0.0;             ///< shift of the loop along x, e.g. a bias voltage (1995:5)
-  double y0 = 0.0;             ///< shift of the loop along y, e.g. creep or drift (1995:5)
-  int y_power = 1;             ///< k of y = by·sin^k (2020:26): 1 plain, even Bat, odd ≥ 3 Astro
-  bool y_abs = false;          ///< y = |by·sin| — the Bat loop of the 1995 paper
+  double x0 = 0.0;                  ///< shift of the loop along x, e.g. a bias voltage (1995:5)
+  double y0 = 0.0;                  ///< shift of the loop along y, e.g. creep or drift (1995:5)
+  int y_power = 1;     ///< k of y = by·sin^k (2020:26): 1 plain, even Bat, odd ≥ 3 Astro
+  bool y_abs = false;  ///< y = |by·sin| — the Bat loop of the 1995 paper
 
   friend bool operator==(const LoopParams&, const LoopParams&) = default;
 };

@@ -8,3 +8,7 @@ cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DSPMSCAN_TESTS=OFF -DSPMSC
 cmake --build build-bench -j"$(nproc)" --target bench_model bench_accuracy >&2
 ./build-bench/bench/bench_model --benchmark_min_time=0.05
 ./build-bench/bench/bench_accuracy ../shared/data/piezo-150V-1Hz.csv
+# The daemon: its pipeline offline, then the running spmscand on the null driver (≈ 3 minutes).
+cmake --build build-bench -j"$(nproc)" --target spmscand bench_engine bench_daemon >&2
+./build-bench/bench/bench_engine --benchmark_min_time=0.05
+bash bench/daemon_bench.sh build-bench

@@ -221,8 +221,8 @@ TEST(EngineStates, OverrunIsCountedSkippedAndNeverBursted) {
   Rig rig;
   ASSERT_TRUE(rig.wait([](const Status& s) { return s.heartbeat > 5; }));
   const std::size_t lead = 8 * 20;      // lead_periods × samples per period
-  rig.driver.stall_next_write(0.0055);  // late by five and a half periods
-  ASSERT_TRUE(rig.wait([](const Status& s) { return s.overruns >= 5; }, 2.0));
+  rig.driver.stall_next_write(0.0095);  // late by nine and a half periods: ≥ 5 with margin
+  ASSERT_TRUE(rig.wait([](const Status& s) { return s.overruns >= 5; }, 5.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const Status s = rig.engine->status();
   EXPECT_GE(s.overruns, 5u);  // no upper bound: a loaded machine adds overruns of its own

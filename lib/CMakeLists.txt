@@ -15,6 +15,12 @@ target_compile_features(spmscan_model PUBLIC cxx_std_20)
 add_library(spmscan_schema STATIC schema/loop_json.cpp)
 target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohmann_json)
 
+# spmscan_family: the loop families of the 2020 paper by name — pulses, piecewise-linear,
+# hybrid, double and triple loops (pure).
+file(GLOB SPMSCAN_FAMILY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/family/*.cpp)
+add_library(spmscan_family STATIC ${SPMSCAN_FAMILY_SOURCES})
+target_link_libraries(spmscan_family PUBLIC spmscan_model)
+
 # spmscan_hce: the hysteresis compensation element — inverse, minor-loop memory (pure, no
 # allocation per sample).
 # -fno-math-errno lets sqrt vectorize (nothing here reads errno).
@@ -25,7 +31,7 @@ add_library(spmscan_hce STATIC
   hce/inverse.cpp
   hce/memory.cpp
 )
-target_link_libraries(spmscan_hce PUBLIC spmscan_model)
+target_link_libraries(spmscan_hce PUBLIC spmscan_family spmscan_model)
 target_compile_options(spmscan_hce PRIVATE -fno-math-errno)
 
 # spmscan_sim: the simulated piezo — a physically different model from the compensator.
@@ -36,7 +42,7 @@ target_link_libraries(spmscan_sim PUBLIC spmscan_model)
 # spmscan_fit: identification of loop parameters from measured points (Eigen least squares).
 file(GLOB SPMSCAN_FIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
 add_library(spmscan_fit STATIC ${SPMSCAN_FIT_SOURCES})
-target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_model Eigen3::Eigen)
+target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_family spmscan_model Eigen3::Eigen)
 
 # spmscan_scan: scan trajectories, the window transform and drift (pure).
 file(GLOB SPMSCAN_SCAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scan/*.cpp)
@@ -47,3 +53,4 @@ target_link_libraries(spmscan_scan PUBLIC spmscan_model)
 add_library(spmscan_rt INTERFACE)
 target_include_directories(spmscan_rt INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(spmscan_rt INTERFACE cxx_std_20)
+

@@ -16,6 +16,7 @@ function(spmscan_test_suite folder)
   endif()
 endfunction()
 
+spmscan_test_suite(family spmscan_family spmscan_schema)
 spmscan_test_suite(hce spmscan_hce)
 spmscan_test_suite(sim spmscan_sim)
 spmscan_test_suite(fit spmscan_fit spmscan_sim)

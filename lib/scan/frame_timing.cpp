@@ -28,40 +28,48 @@ ParamError frame_error(ParamError e) {
   return e;
 }
 
-Result<FrameSpeed> check_frame(const RasterConfig& c) {
+Result<FrameSpeed> check_frame_settings(const RasterConfig& c) {
   if (c.pixels_per_line < 1 || c.pixels_per_line > kMaxCount)
-    return bad_count("frame.pixels_per_line", c.pixels_per_line);
-  if (c.lines < 1 || c.lines > kMaxCount) return bad_count("frame.lines", c.lines);
+    return bad_count("pixels_per_line", c.pixels_per_line);
+  if (c.lines < 1 || c.lines > kMaxCount) return bad_count("lines", c.lines);
   if (!within(c.sample_rate_hz, 1.0, 1e9))
-    return bad("frame.sample_rate_hz", c.sample_rate_hz, "1 … 1e9 Hz");
+    return bad("sample_rate_hz", c.sample_rate_hz, "1 … 1e9 Hz");
   if (!within(c.backward_speed_ratio, 0.01, 100.0))
-    return bad("frame.backward_speed_ratio", c.backward_speed_ratio, "0.01 … 100");
+    return bad("backward_speed_ratio", c.backward_speed_ratio, "0.01 … 100");
   if (!within(c.overscan, 0.0, 1.0))
-    return bad("frame.overscan", c.overscan, "0 … 1 (a fraction of the line length at each end)");
+    return bad("overscan", c.overscan, "0 … 1 (a fraction of the line length at each end)");
   FrameSpeed f;
   f.by_rate = c.line_rate_hz != 0.0;
   if (f.by_rate == (c.tip_speed_nm_s != 0.0)) {
-    return bad("frame.line_rate_hz", c.line_rate_hz,
+    return bad("line_rate_hz", c.line_rate_hz,
                "exactly one of line_rate_hz and tip_speed_nm_s non-zero",
                "tip_speed_nm_s = " + num(c.tip_speed_nm_s));
   }
   if (f.by_rate) {
     if (!within(c.line_rate_hz, 1e-6, 1e6))
-      return bad("frame.line_rate_hz", c.line_rate_hz, "1e-6 … 1e6 Hz");
+      return bad("line_rate_hz", c.line_rate_hz, "1e-6 … 1e6 Hz");
     f.line_rate_hz = c.line_rate_hz;
-    f.field = "frame.line_rate_hz";
+    f.field = "line_rate_hz";
     f.value = c.line_rate_hz;
   } else {
     if (!within(c.tip_speed_nm_s, 1e-6, 1e12))
-      return bad("frame.tip_speed_nm_s", c.tip_speed_nm_s, "1e-6 … 1e12 nm/s");
+      return bad("tip_speed_nm_s", c.tip_speed_nm_s, "1e-6 … 1e12 nm/s");
     if (!within(c.line_length_nm, 1e-6, 1e12)) {
-      return bad("frame.line_length_nm", c.line_length_nm, "1e-6 … 1e12 nm (with tip_speed_nm_s)");
+      return bad("line_length_nm", c.line_length_nm, "1e-6 … 1e12 nm (with tip_speed_nm_s)");
     }
     f.speed_per_s = 2.0 * c.tip_speed_nm_s / c.line_length_nm;  // the line spans 2 frame units
-    f.field = "frame.tip_speed_nm_s";
+    f.field = "tip_speed_nm_s";
     f.value = c.tip_speed_nm_s;
   }
   return f;
+}
+
+Result<FrameSpeed> check_frame(const RasterConfig& c) {
+  Result<FrameSpeed> f = check_frame_settings(c);
+  if (!f) return frame_error(f.error());
+  FrameSpeed out = f.value();
+  out.field = out.by_rate ? "frame.line_rate_hz" : "frame.tip_speed_nm_s";
+  return out;
 }
 
 Result<std::uint32_t> stretch_samples(double seconds, const RasterConfig& c, const FrameSpeed& f) {

@@ -22,7 +22,10 @@ ParamError frame_error(ParamError e);
 
 /// Validates the settings of RasterConfig that every mode uses — pixels_per_line, lines,
 /// sample_rate_hz, backward_speed_ratio, overscan and exactly one of line_rate_hz and
-/// tip_speed_nm_s (with line_length_nm) — naming fields "frame.…".
+/// tip_speed_nm_s (with line_length_nm) — naming fields as RasterConfig's members ("lines").
+Result<FrameSpeed> check_frame_settings(const RasterConfig& c);
+
+/// check_frame_settings with the fields named as in TrajectoryConfig, "frame.…".
 Result<FrameSpeed> check_frame(const RasterConfig& c);
 
 /// The sample count of a stretch lasting `seconds`, round(seconds·sample_rate_hz) and at least

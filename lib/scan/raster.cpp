@@ -6,21 +6,17 @@
 #include <string>
 
 #include "model/param_check.hpp"
+#include "scan/frame_timing.hpp"
 
 namespace spmscan {
 namespace {
 
 using check::bad;
 using check::num;
-using check::within;
 
 constexpr int kMaxCount = 65536;
 // Strokes longer than this many samples are a units error (and overflow the 32-bit counters).
 constexpr double kMaxStrokeSamples = 2147483647.0;
-
-ParamError bad_count(const char* field, int v, std::string allowed, std::string reason = {}) {
-  return {field, std::to_string(v), allowed, std::move(reason)};
-}
 
 // The recorded-direction coordinate of sample k: w runs from −u_e up towards u_e in every
 // stroke; a forward line has u = w, a backward one u = −w.
@@ -28,59 +24,31 @@ double stroke_w(double ue, double step, std::uint32_t k) {
   return -ue + step * k;
 }
 
-// The first sample k ∈ [0, n] with w(k) ≥ target (n if none), by the very arithmetic of fill().
-std::uint32_t first_at_least(double ue, double step, std::uint32_t n, double target) {
-  double guess = std::ceil((target + ue) / step);
-  auto k = static_cast<std::uint32_t>(std::clamp(guess, 0.0, static_cast<double>(n)));
-  while (k > 0 && stroke_w(ue, step, k - 1) >= target)
-    --k;
-  while (k < n && stroke_w(ue, step, k) < target)
-    ++k;
-  return k;
-}
-
 }  // namespace
 
 Result<Raster> Raster::make(const RasterConfig& c) {
-  if (c.pixels_per_line < 1 || c.pixels_per_line > kMaxCount)
-    return bad_count("pixels_per_line", c.pixels_per_line, "an integer 1 … 65536");
-  if (c.lines < 1 || c.lines > kMaxCount)
-    return bad_count("lines", c.lines, "an integer 1 … 65536");
-  if (c.return_lines < 1 || c.return_lines > kMaxCount)
-    return bad_count("return_lines", c.return_lines, "an integer 1 … 65536",
-                     "the slow axis needs at least one stroke to return across the frame");
-  if ((c.lines + c.return_lines) % 2 != 0)
-    return bad_count(
-        "return_lines", c.return_lines,
+  const Result<FrameSpeed> speed = check_frame_settings(c);
+  if (!speed) return speed.error();
+  if (c.return_lines < 1 || c.return_lines > kMaxCount) {
+    return ParamError{"return_lines", std::to_string(c.return_lines), "an integer 1 … 65536",
+                      "the slow axis needs at least one stroke to return across the frame"};
+  }
+  if ((c.lines + c.return_lines) % 2 != 0) {
+    return ParamError{
+        "return_lines", std::to_string(c.return_lines),
         "a count that makes lines + return_lines even (lines = " + std::to_string(c.lines) + ")",
-        "every frame begins with a forward line where the last one ended");
-  if (!within(c.sample_rate_hz, 1.0, 1e9))
-    return bad("sample_rate_hz", c.sample_rate_hz, "1 … 1e9 Hz");
-  if (!within(c.backward_speed_ratio, 0.01, 100.0))
-    return bad("backward_speed_ratio", c.backward_speed_ratio, "0.01 … 100");
-  if (!within(c.overscan, 0.0, 1.0))
-    return bad("overscan", c.overscan, "0 … 1 (a fraction of the line length at each end)");
+        "every frame begins with a forward line where the last one ended"};
+  }
 
   const double ue = 1.0 + 2.0 * c.overscan;
   const double r = c.backward_speed_ratio;
+  const bool by_rate = speed->by_rate;
   double t_fwd = 0.0, t_bwd = 0.0;  // stroke durations (s)
-  const bool by_rate = c.line_rate_hz != 0.0;
-  if (by_rate == (c.tip_speed_nm_s != 0.0)) {
-    return bad("line_rate_hz", c.line_rate_hz,
-               "exactly one of line_rate_hz and tip_speed_nm_s non-zero",
-               "tip_speed_nm_s = " + num(c.tip_speed_nm_s));
-  }
   if (by_rate) {
-    if (!within(c.line_rate_hz, 1e-6, 1e6))
-      return bad("line_rate_hz", c.line_rate_hz, "1e-6 … 1e6 Hz");
     const double period = 1.0 / c.line_rate_hz;
     t_fwd = period * r / (1.0 + r);
     t_bwd = period / (1.0 + r);
   } else {
-    if (!within(c.tip_speed_nm_s, 1e-6, 1e12))
-      return bad("tip_speed_nm_s", c.tip_speed_nm_s, "1e-6 … 1e12 nm/s");
-    if (!within(c.line_length_nm, 1e-6, 1e12))
-      return bad("line_length_nm", c.line_length_nm, "1e-6 … 1e12 nm (with tip_speed_nm_s)");
     t_fwd = ue * c.line_length_nm / c.tip_speed_nm_s;
     t_bwd = t_fwd / r;
   }
@@ -106,8 +74,8 @@ Result<Raster> Raster::make(const RasterConfig& c) {
     st.samples = static_cast<std::uint32_t>(n_dir[d]);
     if (st.samples > 0) {
       st.step = 2.0 * ue / st.samples;
-      st.image_begin = first_at_least(ue, st.step, st.samples, -1.0);
-      st.image_end = first_at_least(ue, st.step, st.samples, 1.0);
+      st.image_begin = first_sample_at_least(ue, st.step, st.samples, -1.0);
+      st.image_end = first_sample_at_least(ue, st.step, st.samples, 1.0);
     }
     if (st.samples == 0 ||
         st.image_end - st.image_begin < static_cast<std::uint32_t>(c.pixels_per_line)) {

@@ -19,7 +19,7 @@ target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohman
 # hybrid, double and triple loops (pure).
 file(GLOB SPMSCAN_FAMILY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/family/*.cpp)
 add_library(spmscan_family STATIC ${SPMSCAN_FAMILY_SOURCES})
-target_link_libraries(spmscan_family PUBLIC spmscan_model)
+target_link_libraries(spmscan_family PUBLIC spmscan_model Eigen3::Eigen)
 
 # spmscan_hce: the hysteresis compensation element — inverse, minor-loop memory (pure, no
 # allocation per sample).

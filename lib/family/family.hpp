@@ -75,8 +75,9 @@ struct AlphaPoint {
   double y;      ///< output
 };
 
-/// The saturation points of a loop: where the ascending branch first reaches its highest y and
-/// the descending branch first reaches its lowest.
+/// The saturation points b of a loop as the paper places them: where the ascending branch ends
+/// (y = by for smooth loops; where x turns, x = ±bx, for the piecewise-linear ones, whose flat
+/// whiskers may reach ±by earlier) and where the descending branch ends.
 struct SaturationPoints {
   AlphaPoint upper;  ///< upper saturation point (bx, by) for the basic families
   AlphaPoint lower;  ///< lower saturation point (−bx, −by)

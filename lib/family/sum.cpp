@@ -55,21 +55,50 @@ CurvePoint<Jet> SumFamily::jet_at(double alpha) const {
 }
 
 std::vector<AlphaPoint> SumFamily::corners() const {
-  // A corner of any part is a corner of the sum (where the slopes do not happen to cancel).
+  // A corner of any part is a corner of the sum (where the slopes do not happen to cancel). A
+  // part that jumps at α reports both limits there; the sum then jumps between the sums of the
+  // limits, the other parts contributing their value at α to both.
   const double a0 = branch_start(Branch::kAscending);
   const double two_pi = 2.0 * std::numbers::pi;
+  auto wrap = [&](double alpha) {
+    return a0 + std::fmod(std::fmod(alpha - a0, two_pi) + two_pi, two_pi);
+  };
+  std::vector<std::vector<AlphaPoint>> lists;
   std::vector<double> alphas;
-  for (const auto& p : parts_)
-    for (const AlphaPoint& c : p->corners())
-      alphas.push_back(a0 + std::fmod(std::fmod(c.alpha - a0, two_pi) + two_pi, two_pi));
+  for (const auto& p : parts_) {
+    lists.push_back(p->corners());
+    for (AlphaPoint& c : lists.back()) {
+      c.alpha = wrap(c.alpha);
+      alphas.push_back(c.alpha);
+    }
+  }
   std::sort(alphas.begin(), alphas.end());
   alphas.erase(std::unique(alphas.begin(), alphas.end(),
                            [](double u, double v) { return std::abs(u - v) < 1e-12; }),
                alphas.end());
   std::vector<AlphaPoint> out;
   for (double a : alphas) {
-    const CurvePoint<double> q = at(a);
-    out.push_back({a, q.x, q.y});
+    AlphaPoint left{a, 0.0, 0.0}, right{a, 0.0, 0.0};
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      const AlphaPoint* first = nullptr;
+      const AlphaPoint* last = nullptr;
+      for (const AlphaPoint& c : lists[i]) {
+        if (std::abs(c.alpha - a) < 1e-12) {
+          if (!first) first = &c;
+          last = &c;
+        }
+      }
+      if (first) {
+        left.x += first->x, left.y += first->y;
+        right.x += last->x, right.y += last->y;
+      } else {
+        const CurvePoint<double> q = parts_[i]->at(a);
+        left.x += q.x, left.y += q.y;
+        right.x += q.x, right.y += q.y;
+      }
+    }
+    out.push_back(left);
+    if (right.x != left.x || right.y != left.y) out.push_back(right);
   }
   return out;
 }

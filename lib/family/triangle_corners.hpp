@@ -1,0 +1,22 @@
+// triangle_corners.hpp: corner lists and polygon areas of piecewise-linear loops.
+#pragma once
+
+#include <vector>
+
+#include "family/family.hpp"
+
+namespace spmscan {
+
+/// The corners `pts` (given in α order over [start, start + 2π]) with consecutive coincident
+/// points merged and a last point dropped when it closes onto the first. Both limits of a jump
+/// share an α but differ in y, so they stay.
+std::vector<AlphaPoint> tidy_corners(std::vector<AlphaPoint> pts);
+
+/// The shoelace area of the polygon through the corners (positive when counter-clockwise): the
+/// loop's area when it is piecewise linear (2020 §II.E.2, last paragraph).
+double polygon_area(const std::vector<AlphaPoint>& corners);
+
+/// α reduced into [start, start + 2π).
+double alpha_in_period(double alpha, double start);
+
+}  // namespace spmscan

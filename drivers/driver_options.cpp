@@ -89,6 +89,23 @@ Check read_uint(const nlohmann::json& j, const char* key, const std::string& pat
   return std::nullopt;
 }
 
+Check read_numbers(const nlohmann::json& j, const char* key, const std::string& path,
+                   std::size_t max_size, std::vector<double>* out) {
+  if (!j.is_object() || !j.contains(key)) return std::nullopt;
+  const nlohmann::json& v = j.at(key);
+  const std::string field = join(path, key);
+  const std::string allowed = "an array of at most " + std::to_string(max_size) + " numbers";
+  if (!v.is_array() || v.size() > max_size) return bad_type(field, v, allowed.c_str());
+  std::vector<double> xs;
+  xs.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_number()) return bad_type(field + "[" + std::to_string(i) + "]", v[i], "a number");
+    xs.push_back(v[i].get<double>());
+  }
+  *out = std::move(xs);
+  return std::nullopt;
+}
+
 Check read_bool(const nlohmann::json& j, const char* key, const std::string& path, bool* out) {
   if (!j.is_object() || !j.contains(key)) return std::nullopt;
   const nlohmann::json& v = j.at(key);

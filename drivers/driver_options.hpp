@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,10 @@ Check read_number(const nlohmann::json& j, const char* key, const std::string& p
 /// Reads the integer j[key] in [lo, hi] into *out; absent keeps *out.
 Check read_uint(const nlohmann::json& j, const char* key, const std::string& path, std::uint64_t lo,
                 std::uint64_t hi, std::uint64_t* out);
+/// Reads the array j[key] of at most max_size finite numbers into *out; absent keeps *out. An
+/// element's error names it, e.g. "driver.options.piezo.play.thresholds_V[2]".
+Check read_numbers(const nlohmann::json& j, const char* key, const std::string& path,
+                   std::size_t max_size, std::vector<double>* out);
 /// Reads the boolean j[key] into *out; absent keeps *out.
 Check read_bool(const nlohmann::json& j, const char* key, const std::string& path, bool* out);
 /// Reads the string j[key] into *out; absent keeps *out.

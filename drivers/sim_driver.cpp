@@ -6,6 +6,35 @@ namespace {
 
 const std::string kPiezoPath = std::string(driver_options::kRoot) + ".piezo";
 
+const nlohmann::json& member(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json none;
+  return j.is_object() && j.contains(key) ? j.at(key) : none;
+}
+
+// "play": {"thresholds_V": [...], "weights_nm_per_V": [...]}, a Prandtl–Ishlinskii bank.
+driver_options::Check read_play(const nlohmann::json& piezo, PlayConfig* c) {
+  const std::string path = kPiezoPath + ".play";
+  const nlohmann::json& j = member(piezo, "play");
+  static constexpr const char* kKeys[] = {"thresholds_V", "weights_nm_per_V"};
+  if (auto e = driver_options::check_object(j, path, kKeys)) return e;
+  if (auto e = driver_options::read_numbers(j, "thresholds_V", path, kMaxPlayOperators,
+                                            &c->thresholds_V))
+    return e;
+  return driver_options::read_numbers(j, "weights_nm_per_V", path, kMaxPlayOperators,
+                                      &c->weights_nm_per_V);
+}
+
+// "relays": {"up_V": [...], "down_V": [...], "weights_nm": [...]}, discrete hysterons.
+driver_options::Check read_relays(const nlohmann::json& piezo, RelayConfig* c) {
+  const std::string path = kPiezoPath + ".relays";
+  const nlohmann::json& j = member(piezo, "relays");
+  static constexpr const char* kKeys[] = {"up_V", "down_V", "weights_nm"};
+  if (auto e = driver_options::check_object(j, path, kKeys)) return e;
+  if (auto e = driver_options::read_numbers(j, "up_V", path, kMaxRelays, &c->up_V)) return e;
+  if (auto e = driver_options::read_numbers(j, "down_V", path, kMaxRelays, &c->down_V)) return e;
+  return driver_options::read_numbers(j, "weights_nm", path, kMaxRelays, &c->weights_nm);
+}
+
 }  // namespace
 
 SimDriver::SimDriver() : EmulatedDac("sim", {"record_path", "queue_samples", "piezo"}, true) {}
@@ -22,10 +51,8 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   std::size_t queue = 0;
   if (auto e = driver_options::read_queue_samples(options, shared.fifo_samples, &queue)) return e;
 
-  const nlohmann::json none;
-  const nlohmann::json& piezo =
-      options.is_object() && options.contains("piezo") ? options.at("piezo") : none;
-  static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics"};
+  const nlohmann::json& piezo = member(options, "piezo");
+  static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics", "play", "relays"};
   if (auto e = driver_options::check_object(piezo, kPiezoPath, kPiezoKeys)) return e;
   bool creep = false, drift = false, mechanics = true;
   if (auto e = driver_options::read_bool(piezo, "creep", kPiezoPath, &creep)) return e;
@@ -33,6 +60,8 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   if (auto e = driver_options::read_bool(piezo, "mechanics", kPiezoPath, &mechanics)) return e;
 
   PiezoConfig c;
+  if (auto e = read_play(piezo, &c.play)) return e;
+  if (auto e = read_relays(piezo, &c.relays)) return e;
   c.sample_rate_Hz = sample_rate_hz;
   c.creep.enabled = creep;
   c.drift.enabled = drift;

@@ -20,8 +20,10 @@ namespace spmscan {
 /// simulated. Paced by the emulated FIFO like the null driver. Options besides the shared
 /// ones: "record_path" (binary record file of every sample with its true displacement; empty,
 /// the default, records nothing), "queue_samples" (as the file driver), and "piezo":
-/// {"creep": false, "drift": false, "mechanics": true} — the sim's hysteresis defaults
-/// (±300 V → ±955 nm) are kept.
+/// {"creep": false, "drift": false, "mechanics": true, "play": {"thresholds_V": [],
+/// "weights_nm_per_V": []}, "relays": {"up_V": [], "down_V": [], "weights_nm": []}} — the
+/// sim's Preisach defaults (±300 V → ±955 nm) are kept and the play and relay banks, empty
+/// unless given, add to them: a play bank of a few nm/V makes a backlash-dominated scanner.
 class SimDriver final : public EmulatedDac {
  public:
   SimDriver();  ///< unconfigured

@@ -16,6 +16,8 @@ Result<PiezoConfig> validate(const PiezoConfig& c) {
     return bad("sample_rate_Hz", c.sample_rate_Hz, "1 … 1e8 Hz");
   }
   if (auto r = validate(c.hysteresis, "hysteresis."); !r) return r.error();
+  if (auto r = validate(c.play, c.hysteresis.v_sat_V, "play."); !r) return r.error();
+  if (auto r = validate(c.relays, c.hysteresis.v_sat_V, "relays."); !r) return r.error();
   if (auto r = validate(c.creep, "creep."); !r) return r.error();
   if (c.creep.enabled && !(c.creep.min_time_s * c.sample_rate_Hz >= 1.0)) {
     // Modes faster than a sample would act within one sample: meaningless, and a sign of units.
@@ -35,17 +37,24 @@ Result<PiezoConfig> calibrate(const PiezoConfig& c, double v_peak_V, double y_pe
   }
   if (!within(y_peak_nm, 1e-6, 1e9)) return bad("y_peak_nm", y_peak_nm, "1e-6 … 1e9 nm");
   Preisach p = Preisach::make(c.hysteresis).value();
+  PlayBank b = PlayBank::make(c.play, c.hysteresis.v_sat_V).value();
+  RelayBank q = RelayBank::make(c.relays, c.hysteresis.v_sat_V).value();
+  auto step = [&](double v) { return p.step(v) + b.step(v) + q.step(v); };
   // From negative saturation up to +v, down to −v, up to +v: wipe-out makes the loop closed
-  // from the first reversal on, and the operator is rate-independent, so the extrema suffice.
-  p.step(v_peak_V);
-  const double lo = p.step(-v_peak_V);
-  const double hi = p.step(v_peak_V);
+  // from the first reversal on, and the operators are rate-independent, so the extrema suffice.
+  step(v_peak_V);
+  const double lo = step(-v_peak_V);
+  const double hi = step(v_peak_V);
   const double half = 0.5 * (hi - lo);
   if (!(half > 0.0)) {
     return bad("v_peak_V", v_peak_V, "a drive that moves the scanner", "the cycle spans nothing");
   }
   PiezoConfig out = c;
   out.hysteresis.y_sat_nm = c.hysteresis.y_sat_nm * y_peak_nm / half;
+  for (double& w : out.play.weights_nm_per_V)
+    w = w * y_peak_nm / half;
+  for (double& w : out.relays.weights_nm)
+    w = w * y_peak_nm / half;
   if (auto r = validate(out); !r) return r.error();
   return out;
 }
@@ -54,18 +63,25 @@ Result<SimPiezo> SimPiezo::make(const PiezoConfig& c) {
   if (auto r = validate(c); !r) return r.error();
   auto p = Preisach::make(c.hysteresis);
   if (!p) return p.error();
+  auto b = PlayBank::make(c.play, c.hysteresis.v_sat_V);
+  if (!b) return b.error();
+  auto q = RelayBank::make(c.relays, c.hysteresis.v_sat_V);
+  if (!q) return q.error();
   auto k = Creep::make(c.creep, c.sample_rate_Hz);
   if (!k) return k.error();
   auto m = Mechanics::make(c.mechanics, c.sample_rate_Hz);
   if (!m) return m.error();
-  SimPiezo s(c, std::move(p.value()), k.value(), m.value());
+  SimPiezo s(c, std::move(p.value()), std::move(b.value()), std::move(q.value()), k.value(),
+             m.value());
   s.reset(-1);
   return s;
 }
 
-SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, Creep k, Mechanics m)
+SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, PlayBank b, RelayBank r, Creep k, Mechanics m)
     : cfg_(c),
       preisach_(std::move(p)),
+      play_(std::move(b)),
+      relays_(std::move(r)),
       creep_(k),
       mech_(m),
       drift_(c.drift, c.sample_rate_Hz),
@@ -75,7 +91,10 @@ SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, Creep k, Mechanics m)
 
 void SimPiezo::reset(int at) {
   preisach_.reset(at);
-  const double h = preisach_.output();
+  play_.reset(at);
+  relays_.reset(at);
+  const double h = preisach_.output() + play_.output() + relays_.output();
+  hysteretic_ = h;
   creep_.reset(h);
   mech_.reset(creep_.static_gain() * h);
   drift_.reset();
@@ -84,7 +103,8 @@ void SimPiezo::reset(int at) {
 }
 
 double SimPiezo::step(double volts) {
-  const double h = preisach_.step(volts);
+  const double h = preisach_.step(volts) + play_.step(volts) + relays_.step(volts);
+  hysteretic_ = h;
   const double crept = creep_.step(h);
   const double x = mech_.step(crept);
   true_ = x + drift_.step();

@@ -87,6 +87,58 @@ TEST(SimDriver, RecordIsThePhysicsWithCreepAndDriftToo) {
   check_record_is_the_physics(json{{"creep", true}, {"drift", true}});
 }
 
+// A backlash-dominated scanner: the Preisach part (±955 nm, 210 nm between the branches at
+// 0 V) beside a play bank of ±1800 nm with 1200 nm between them, and two relays.
+const json kBacklash = {
+    {"play", {{"thresholds_V", {0.0, 60.0, 120.0}}, {"weights_nm_per_V", {1.0, 4.0, 3.0}}}},
+    {"relays", {{"up_V", {50.0, -20.0}}, {"down_V", {-10.0, -90.0}}, {"weights_nm", {4.0, 2.0}}}}};
+
+TEST(SimDriver, ReadsThePlayAndRelayBanks) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"piezo", kBacklash}}, kRate).ok());
+  const PiezoConfig& c = d.piezo_config();
+  EXPECT_EQ(c.hysteresis.y_sat_nm, PiezoConfig{}.hysteresis.y_sat_nm);
+  EXPECT_EQ(c.play.thresholds_V, (std::vector<double>{0.0, 60.0, 120.0}));
+  EXPECT_EQ(c.play.weights_nm_per_V, (std::vector<double>{1.0, 4.0, 3.0}));
+  EXPECT_EQ(c.relays.up_V, (std::vector<double>{50.0, -20.0}));
+  EXPECT_EQ(c.relays.down_V, (std::vector<double>{-10.0, -90.0}));
+  EXPECT_EQ(c.relays.weights_nm, (std::vector<double>{4.0, 2.0}));
+  EXPECT_TRUE(c.mechanics.order > 0);  // the other options keep their defaults
+  EXPECT_FALSE(c.creep.enabled);
+}
+
+TEST(SimDriver, RecordIsThePhysicsOfABacklashScanner) {
+  check_record_is_the_physics(kBacklash);
+}
+
+TEST(SimDriver, BankErrorsNameTheOptionPath) {
+  auto err = [](const json& edit) {
+    SimDriver d;
+    json piezo = kBacklash;
+    piezo.merge_patch(edit);
+    auto r = d.configure(json{{"piezo", piezo}}, kRate);
+    EXPECT_FALSE(r.ok());
+    return r.ok() ? ParamError{} : r.error();
+  };
+  const std::string p = "driver.options.piezo.";
+  EXPECT_EQ(err({{"play", {{"thresholds_V", {0.0, "a", 120.0}}}}}).field,
+            p + "play.thresholds_V[1]");
+  EXPECT_EQ(err({{"play", {{"thresholds_V", 5.0}}}}).field, p + "play.thresholds_V");
+  const ParamError order = err({{"play", {{"thresholds_V", {0.0, 60.0, 20.0}}}}});
+  EXPECT_EQ(order.field, p + "play.thresholds_V[2]");
+  EXPECT_EQ(order.allowed, "60 … 300 V");
+  EXPECT_EQ(err({{"play", {{"weights_nm_per_V", {1.0, 4.0}}}}}).field, p + "play.weights_nm_per_V");
+  EXPECT_EQ(err({{"play", {{"gain", 1}}}}).field, p + "play.gain");
+  EXPECT_EQ(err({{"relays", {{"down_V", {60.0, -90.0}}}}}).field, p + "relays.down_V[0]");
+  EXPECT_EQ(err({{"relays", {{"weights_nm", {4.0, -2.0}}}}}).field, p + "relays.weights_nm[1]");
+  EXPECT_EQ(err({{"relays", {{"up_V", {50.0, -20.0, 1.0}}}}}).field, p + "relays.down_V");
+  // A rejected configuration leaves the previous one in place.
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"piezo", kBacklash}}, kRate).ok());
+  EXPECT_FALSE(d.configure(json{{"piezo", {{"play", {{"thresholds_V", {-1.0}}}}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().play.thresholds_V.size(), 3u);
+}
+
 TEST(SimDriver, WithoutARecordTheTruePositionStillFollows) {
   SimDriver d;
   ASSERT_TRUE(d.configure(json{{"fifo_samples", 1 << 16}}, kRate).ok());

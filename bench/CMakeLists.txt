@@ -3,6 +3,11 @@ find_package(benchmark REQUIRED)
 add_executable(bench_model bench_model.cpp bench_hce.cpp bench_report.cpp)
 target_link_libraries(bench_model PRIVATE spmscan_hce benchmark::benchmark nlohmann_json::nlohmann_json)
 
+# The HCE by branch table against the closed form.
+add_executable(bench_hce_family bench_hce_family.cpp bench_report.cpp)
+target_link_libraries(bench_hce_family PRIVATE spmscan_hce benchmark::benchmark
+                      nlohmann_json::nlohmann_json)
+
 add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_scan nlohmann_json::nlohmann_json)
 

@@ -26,6 +26,7 @@ target_link_libraries(spmscan_family PUBLIC spmscan_model Eigen3::Eigen)
 # -fno-math-errno lets sqrt vectorize (nothing here reads errno).
 add_library(spmscan_hce STATIC
   hce/axis.cpp
+  hce/branch_table.cpp
   hce/correction.cpp
   hce/creep.cpp
   hce/inverse.cpp

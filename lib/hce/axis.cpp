@@ -9,9 +9,23 @@
 
 namespace spmscan {
 
+namespace {
+
+Result<bool> check_options(const HceOptions& options) {
+  if (!(options.minor_split_exponent >= 0.5 && options.minor_split_exponent <= 4.0)) {
+    return check::bad("minor_split_exponent", options.minor_split_exponent,
+                      "0.5 … 4 (1: the 1995 rule)");
+  }
+  return true;
+}
+
+}  // namespace
+
 HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt)
     : inverse_(inv), memory_(mem), options_(opt) {
-  x_unit_lo_ = inverse_.drive_unit(-1.0, 1.0);
+  // The lower saturation point ends the descending branch; in closed form both branches meet
+  // there (and the ascending one has always been asked).
+  x_unit_lo_ = inverse_.drive_unit(-1.0, inverse_.tabulated() ? -1.0 : 1.0);
   x_unit_hi_ = inverse_.drive_unit(1.0, 1.0);
   // The extreme drives of the limit cycle: sample both branches densely (configure time only).
   drive_min_ = drive_max_ = x_unit_lo_;
@@ -30,10 +44,7 @@ HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions
 }
 
 Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
-  if (!(options.minor_split_exponent >= 0.5 && options.minor_split_exponent <= 4.0)) {
-    return check::bad("minor_split_exponent", options.minor_split_exponent,
-                      "0.5 … 4 (1: the 1995 rule)");
-  }
+  if (auto ok = check_options(options); !ok) return ok.error();
   auto inv = HceInverse::make(loop);
   if (!inv) return inv.error();
   const LoopParams& p = loop.params();
@@ -42,6 +53,26 @@ Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
                       "a Crescent loop's branches are not one-to-one in x: no drive is unique"};
   }
   const HceInverse& h = inv.value();
+  const TurningPoint lower{h.saturation_drive(-1.0), h.y0() - h.by()};
+  const TurningPoint upper{h.saturation_drive(1.0), h.y0() + h.by()};
+  return HceAxis(h, TurningPointMemory(lower, upper), options);
+}
+
+Result<HceAxis> HceAxis::make(const FamilyCurve& c, const HceOptions& options) {
+  if (auto ok = check_options(options); !ok) return ok.error();
+  if (const int k = c.sub_loops(); k > 1) {
+    const bool two = k == 2;
+    return ParamError{"family", c.info().name, "a single loop (one sub-loop per period)",
+                      std::string(c.info().name) + " is a " + (two ? "double" : "triple") +
+                          " loop (" + (two ? "2020:62" : "2020:73") + "): x(α) turns " +
+                          std::to_string(2 * k) +
+                          " times per period; the HCE needs one ascending and one descending "
+                          "branch"};
+  }
+  if (const Loop* loop = c.smooth_loop()) return make(*loop, options);
+  auto table = BranchTable::make(c);
+  if (!table) return table.error();
+  const HceInverse h = HceInverse::from_table(table.value());
   const TurningPoint lower{h.saturation_drive(-1.0), h.y0() - h.by()};
   const TurningPoint upper{h.saturation_drive(1.0), h.y0() + h.by()};
   return HceAxis(h, TurningPointMemory(lower, upper), options);

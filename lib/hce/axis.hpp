@@ -1,9 +1,10 @@
-// axis.hpp: the HCE of one scanner axis — closed-form inverse plus minor-loop memory.
+// axis.hpp: the HCE of one scanner axis — the loop's inverse plus minor-loop memory.
 #pragma once
 
 #include <cstdint>
 #include <span>
 
+#include "family/family.hpp"
 #include "hce/inverse.hpp"
 #include "hce/memory.hpp"
 
@@ -28,12 +29,19 @@ struct HceOptions {
 /// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at
 /// a saturation point (compulsory correction, 1995 end of §III) — call reset() after driving
 /// the scanner there. Per-sample work has no allocation, no trigonometric call and no branch on
-/// data except at reversals.
+/// data except at reversals. A branch runs from the turning point it starts at to the one it
+/// closes on as the major branch of its direction scaled between the saturation drives; where
+/// the major branches begin apart (a backlash's dead band) the drive jumps that gap, scaled, at
+/// the reversal.
 class HceAxis {
  public:
   /// The HCE of a loop; fails for loops it cannot invert in closed form (y not harmonic) and for
   /// Crescent loops (even n), whose branches are not one-to-one in x.
   static Result<HceAxis> make(const Loop& loop, const HceOptions& options = {});
+  /// The HCE of a loop of any family: a double or triple loop refused (field "family"), a smooth
+  /// loop by the closed form (bit-identical to make(Loop)), any other by a BranchTable
+  /// (refused, saying where, when its branches are not one-to-one).
+  static Result<HceAxis> make(const FamilyCurve& c, const HceOptions& options = {});
 
   /// Re-initializes the memory at the saturation point `at` (−1 lower, +1 upper).
   void reset(double at);
@@ -67,7 +75,7 @@ class HceAxis {
   HceOptions options_;
   Map map_{};
   std::uint64_t map_version_ = ~0ull;
-  double x_unit_lo_ = 0, x_unit_hi_ = 0;  // X(−1), X(+1): unit drives at the saturation points
+  double x_unit_lo_ = 0, x_unit_hi_ = 0;  // unit drives at the lower, upper saturation points
   double s_prev_ = -1.0;
   Map map_prev_{};
   double drive_min_ = 0, drive_max_ = 0;

@@ -57,6 +57,18 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
   return h;
 }
 
+HceInverse HceInverse::from_table(const BranchTable& table) {
+  HceInverse h;
+  h.tabulated_ = true;
+  h.table_ = table;
+  h.y0_ = 0.5 * (table.y_max() + table.y_min());
+  h.by_ = 0.5 * (table.y_max() - table.y_min());
+  h.inv_by_ = 1.0 / h.by_;
+  h.split_lo_ = 0.5 * (table.ascending(-1.0) - table.descending(-1.0));
+  h.split_hi_ = 0.5 * (table.ascending(1.0) - table.descending(1.0));
+  return h;
+}
+
 double HceInverse::solve_sigma(double s) const {
   // Newton on u(σ) − s with the bracket [lo, hi] as a safeguard: u rises strictly (checked at
   // make()), so the root is unique and bisection takes over whenever Newton leaves the bracket.
@@ -82,10 +94,15 @@ void HceInverse::drive_unit_block(std::span<const double> s, std::span<const dou
                                   std::span<double> x, std::span<const double> split_weight) const {
   // Passes over chunks that fit in L1: each inner loop is a plain array loop the compiler
   // vectorizes, and performs the same operations in the same order as drive_unit().
-  constexpr std::size_t kChunk = 256;
-  alignas(64) double sv[kChunk], c1[kChunk], s2[kChunk], p1[kChunk], p2[kChunk], pn[kChunk];
   std::size_t total = std::min({s.size(), dir.size(), x.size()});
   if (!split_weight.empty()) total = std::min(total, split_weight.size());
+  if (tabulated_) {  // two lookups per sample: scalar, identical to drive_unit()
+    for (std::size_t i = 0; i < total; ++i)
+      x[i] = table_unit(s[i], dir[i], split_weight.empty() ? 1.0 : split_weight[i]);
+    return;
+  }
+  constexpr std::size_t kChunk = 256;
+  alignas(64) double sv[kChunk], c1[kChunk], s2[kChunk], p1[kChunk], p2[kChunk], pn[kChunk];
   for (std::size_t base = 0; base < total; base += kChunk) {
     const std::size_t len = std::min(kChunk, total - base);
     const double* si = s.data() + base;

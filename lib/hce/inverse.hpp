@@ -1,10 +1,12 @@
-// inverse.hpp: the closed-form hysteresis compensation element — displacement to drive (1995:8).
+// inverse.hpp: the hysteresis compensation element's inverse — displacement to drive (1995:8),
+// in closed form for smooth loops and by a branch table for the other families.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
 #include <span>
 
+#include "hce/branch_table.hpp"
 #include "model/loop.hpp"
 
 namespace spmscan {
@@ -24,16 +26,26 @@ enum class HceStatus : std::uint8_t {
 /// Slow path — tilt by rotation (2020:14), skew with curvature (2020:30) and Astro loops (2020:26,
 /// odd k), whose y is a polynomial u(σ) = σ^k + τ·(σ − σⁿ) in σ: σ is found by a safeguarded
 /// Newton iteration on [−1, 1] (about 5 iterations), still without a trigonometric call.
+/// Table mode — every other family (BranchTable): X = U(s) + dir·Sp(s) with the unsplit curve
+/// U = (X_asc + X_desc)/2 and the splitting curve Sp = (X_asc − X_desc)/2, one lookup per branch.
 class HceInverse {
  public:
   /// Precomputes the coefficients; fails, naming the field and saying why, for loops whose y is
   /// not one-to-one in σ (Bat loops, |y|, a tilt strong enough to fold y over).
   static Result<HceInverse> make(const Loop& loop);
+  /// The inverse by a branch table: s = (y − y0)/by over the table's range, x0 = 0 (the table
+  /// holds the drives themselves).
+  static HceInverse from_table(const BranchTable& table);
 
-  /// True for the fast path (y harmonic), false when σ is root-solved.
-  bool closed_form() const { return !slow_; }
+  /// True for the fast path (y harmonic), false when σ is root-solved or tabulated.
+  bool closed_form() const { return !slow_ && !tabulated_; }
+  /// True in table mode.
+  bool tabulated() const { return tabulated_; }
+  /// The branch table (empty unless tabulated()).
+  const BranchTable& table() const { return table_; }
 
-  /// σ for the normalized output s = (y − y0)/by ∈ [−1, 1] (s itself on the fast path).
+  /// σ for the normalized output s = (y − y0)/by ∈ [−1, 1] (s itself on the fast path; closed
+  /// form only).
   double sigma_of(double s) const {
     s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
     return slow_ ? solve_sigma(s) : s;
@@ -43,8 +55,10 @@ class HceInverse {
   /// −1 descending), without the shift x0. s outside [−1, 1] is clamped. split_weight w scales
   /// the splitting curve â·C1^m about its chord between the saturation points,
   /// w·â·C1^m + (1 − w)·â·L(s), so that the branch still ends where it did: w = 1 is the loop
-  /// itself; minor loops use w < 1 to be thinner than the scaled limit cycle (HceOptions).
+  /// itself; minor loops use w < 1 to be thinner than the scaled limit cycle (HceOptions). In
+  /// table mode the same weight applies to Sp about its chord between Sp(−1) and Sp(1).
   double drive_unit(double s, double dir, double split_weight = 1.0) const {
+    if (tabulated_) return table_unit(s, dir, split_weight);
     s = sigma_of(s);
     const double r = 1.0 - s * s;
     const double c = dir * std::sqrt(r > 0.0 ? r : 0.0);
@@ -78,7 +92,8 @@ class HceInverse {
                         std::span<const double> split_weight = {}) const;
 
   /// Drive at the saturation point of direction dir: the end of the ascending (+1) or descending
-  /// (−1) branch, i.e. x at y = y0 ± by.
+  /// (−1) branch, i.e. x at y = y0 ± by. (In table mode the other branch may begin elsewhere at
+  /// the same y: a backlash's dead band.)
   double saturation_drive(double dir) const { return drive_unit(dir, dir) + x0_; }
 
   double by() const { return by_; }  ///< the loop's by
@@ -88,14 +103,23 @@ class HceInverse {
  private:
   HceInverse() = default;
   double solve_sigma(double s) const;
+  double table_unit(double s, double dir, double w) const {
+    s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
+    const double xa = table_.ascending(s), xd = table_.descending(s);
+    const double unsplit = 0.5 * (xa + xd), split = 0.5 * (xa - xd);
+    const double chord = 0.5 * (1.0 - s) * split_lo_ + 0.5 * (1.0 + s) * split_hi_;
+    return unsplit + dir * (w * split + (1.0 - w) * chord);
+  }
   bool slow_ = false;
   double tau_y_ = 0;  // tilt of y over by: u(σ) = σ^k + τ·(σ − σⁿ)
   int k_ = 1;         // y_power
   double a_hat_ = 0, bx_hat_ = 0, tilt_ = 0;
-  double split_lo_ = 0, split_hi_ = 0;  // C1^m at s = −1 and s = +1 (c = 0 there)
+  double split_lo_ = 0, split_hi_ = 0;  // C1^m (table: Sp) at s = −1 and s = +1 (c = 0 there)
   double cos13_ = 1, sin13_ = 0, cos23_ = 1, sin23_ = 0;
   double by_ = 1, inv_by_ = 1, x0_ = 0, y0_ = 0;
   int m_ = 1, n_ = 1;
+  bool tabulated_ = false;
+  BranchTable table_{};
 };
 
 }  // namespace spmscan

@@ -17,12 +17,25 @@ struct HceBlockReport {
   std::uint32_t reversals = 0;     ///< turning points met (branch changes of the memory)
 };
 
+/// How a minor loop's branch follows from the limit cycle.
+enum class MinorLoopLaw : std::uint8_t {
+  /// The limit cycle scaled to the turning points (1995 Fig. 2, eq. 6; a* = a·bx*/bx): the
+  /// minor loops of a PZT scanner, whose hysteresis shrinks with the amplitude.
+  kScaled = 0,
+  /// The limit-cycle branch of the same direction translated, unscaled, so that it starts at the
+  /// turning point (Masing's rule): the congruent minor loops of a backlash (play) dominated
+  /// scanner, whose dead band keeps its width at every amplitude.
+  kCongruent = 1,
+};
+
 /// Options of the HCE of one axis.
 struct HceOptions {
   /// p of the minor-loop split a* = a·(bx*/bx)^p. p = 1 is the 1995 rule (the limit cycle scaled
   /// to the turning points, 1995 Fig. 2); p > 1 makes small loops thinner than that, as real PZT
   /// (and the simulated piezo) shows — identify it from one minor loop. 0.5 … 4.
   double minor_split_exponent = 1.0;
+  /// The minor-loop law; minor_split_exponent applies to kScaled only.
+  MinorLoopLaw minor_loops = MinorLoopLaw::kScaled;
 };
 
 /// Desired displacement → drive voltage for one axis, following the motion's history: each

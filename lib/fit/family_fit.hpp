@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "family/family.hpp"
+#include "fit/branches.hpp"
 #include "model/approximation.hpp"
 #include "model/result.hpp"
 
@@ -16,7 +17,8 @@ struct FamilyFitOptions {
   /// The family fitted: one whose drive is x = bx·tri_s α (2020:47–56): "backlash_gain" (the
   /// universal form) or any of the named Fig. 20 loops, "threshold".
   std::string family = "backlash_gain";
-  int max_iterations = 200;  ///< Levenberg–Marquardt iterations at most
+  int max_iterations = 200;   ///< Levenberg–Marquardt iterations at most
+  ReversalOptions reversals;  ///< how the turns of x are found in noisy data (as fit_loop)
 };
 
 /// A fitted family loop.
@@ -24,6 +26,7 @@ struct FamilyFitResult {
   FamilySpec spec;                      ///< the loop found, every parameter set
   std::vector<std::string> keys;        ///< the parameters fitted, in the order of errors
   std::vector<double> standard_errors;  ///< 1σ of each fitted parameter (s²·(JᵀJ)⁻¹)
+  std::vector<double> start_values;     ///< where the Levenberg–Marquardt began, per key
   ApproximationErrors errors{};         ///< Δ, δ, ⟨δ⟩ (2020:90), σ over all points
   double residual_std = 0;              ///< √(RSS/(N − k)), y units
   int iterations = 0;                   ///< Levenberg–Marquardt iterations

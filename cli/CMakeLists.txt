@@ -15,6 +15,7 @@ add_executable(spmscan
   client_wait.cpp
   loop_args.cpp
   loop_compensate.cpp
+  loop_families.cpp
   loop_fit.cpp
   loop_plot.cpp
   loop_props.cpp

@@ -18,6 +18,8 @@ void add_loop_plot(CLI::App& loop, const LoopArgs& args);
 void add_loop_fit(CLI::App& loop, const LoopArgs& args);
 /// `spmscan loop compensate`: drive voltages for a trajectory through the HCE, as CSV.
 void add_loop_compensate(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop families`: the family registry as a Markdown table, JSON or JSON Schema.
+void add_loop_families(CLI::App& loop);
 
 /// The client subcommands of spmscand (info, status, scan, move, model, drift, limits, state,
 /// fault, estop, call); each leaves its exit status in `run`.

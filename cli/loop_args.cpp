@@ -130,6 +130,20 @@ void LoopArgs::add_to(CLI::App& loop) {
       ->type_name("FILE")
       ->allow_extra_args(false)  // one file per --params, so a positional FILE may follow
       ->group(kGroup);
+  family_opt_ =
+      loop.add_option("--family", family_,
+                      wrapped("a loop of this family (spmscan loop families lists them), its "
+                              "keys at their defaults and set by --param; instead of --params"))
+          ->type_name("NAME")
+          ->group(kGroup)
+          ->excludes("--params");
+  param_opt_ = loop.add_option("--param", param_values_,
+                               wrapped("set one key of the loop object, KEY=VALUE (VALUE as JSON: "
+                                       "0.5, true; KEY may be a path such as parts/1/a); "
+                                       "repeatable, after the file's values and the flags"))
+                   ->type_name("KEY=VALUE")
+                   ->allow_extra_args(false)
+                   ->group(kGroup);
   for (auto& f : flags_) {
     const std::string help = std::string(f->help) + " [default " + default_text(f->key) + "]";
     if (std::string(f->key) == "y_abs") {
@@ -154,14 +168,37 @@ std::string LoopArgs::given_flags() const {
   for (const auto& f : flags_) {
     if (f->opt->count() > 0) given += (given.empty() ? "" : ", ") + f->opt->get_name();
   }
-  if (phase_tilt_opt_->count() > 0)
-    given += (given.empty() ? "" : ", ") + std::string("--phase-tilt-deg");
+  for (const CLI::Option* o : {phase_tilt_opt_, family_opt_, param_opt_}) {
+    if (o->count() > 0) given += (given.empty() ? "" : ", ") + o->get_name();
+  }
   return given;
 }
 
 json LoopArgs::overlay(json j, const std::string& where) const {
-  const std::string given = given_flags();
-  if (given.empty() || !j.is_object()) return j;
+  std::string given;
+  for (const auto& f : flags_) {
+    if (f->opt->count() > 0) given += (given.empty() ? "" : ", ") + f->opt->get_name();
+  }
+  if (phase_tilt_opt_->count() > 0)
+    given += (given.empty() ? "" : ", ") + std::string("--phase-tilt-deg");
+  if (!j.is_object()) return j;
+  for (const std::string& kv : param_values_) {
+    // --param KEY=VALUE: VALUE is JSON where it parses (0.5, true, 3), else a string.
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("invalid option --param " + kv + ": allowed KEY=VALUE, e.g. gamma_deg=30");
+    }
+    const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+    json v = json::parse(text, nullptr, false);
+    if (v.is_discarded()) v = text;
+    try {
+      j[json::json_pointer(key.front() == '/' ? key : "/" + key)] = std::move(v);
+    } catch (const json::exception& e) {
+      throw UsageError("invalid option --param " + kv + ": allowed KEY=VALUE with KEY a key or " +
+                       "a path such as parts/1/a into the loop object" + where);
+    }
+  }
+  if (given.empty()) return j;
   if (j.contains("terms")) {
     throw UsageError("loop parameter flags (" + given + ") do not apply to the composite loop" +
                      where + "; set them inside its terms");
@@ -178,6 +215,12 @@ LoopSpec LoopArgs::finish(const json& given, const std::string& source,
   const std::string where = source == "flags" ? "" : " in " + source;
   auto fail = [&](const ParamError& e) {
     // Name the flag when a flag, not the file, supplied the rejected value.
+    for (const std::string& kv : param_values_) {
+      const std::string key = kv.substr(0, kv.find('='));
+      if (e.field == path + (key.front() == '/' ? "" : "/") + key) {
+        return UsageError(invalid_parameter_message(e, " from --param " + kv));
+      }
+    }
     for (const auto& f : flags_) {
       if (f->opt->count() > 0 && e.field == path + "/" + f->key && !where.empty()) {
         return UsageError(invalid_parameter_message(e, " from " + f->opt->get_name()));
@@ -187,6 +230,10 @@ LoopSpec LoopArgs::finish(const json& given, const std::string& source,
   };
   json j = overlay(given, where);
   if (phase_tilt_opt_->count() > 0) {
+    if (j.is_object() && j.contains("family")) {
+      throw UsageError("--phase-tilt-deg applies to a plain loop, not to the family loop" + where +
+                       " (2020:17 is the smooth loop's tilt)");
+    }
     auto p = loop_params_from_json(j, path);
     if (!p) throw fail(p.error());
     if (!(std::abs(phase_tilt_deg_) < 90.0) || !(p->a > 0.0)) {
@@ -203,6 +250,12 @@ LoopSpec LoopArgs::finish(const json& given, const std::string& source,
 }
 
 std::vector<GivenLoop> LoopArgs::loops() const {
+  if (family_opt_->count() > 0) {
+    // Every key written out, so that --param can reach into the default parts.
+    const FamilyInfo* info = family_by_name(family_);
+    const json j = info ? to_json(default_family_spec(*info)) : json{{"family", family_}};
+    return {{finish(j, "flags", "")}};
+  }
   if (params_files_.empty()) return {{finish(json::object(), "flags", "")}};
   std::vector<GivenLoop> out;
   int stdin_uses = 0;
@@ -236,15 +289,20 @@ GivenLoop LoopArgs::one_loop(const std::string& subcommand) const {
   return all.front();
 }
 
-std::unique_ptr<Curve> make_curve(const LoopSpec& spec) {
+std::shared_ptr<const Curve> make_curve(const LoopSpec& spec) {
   if (const auto* p = std::get_if<LoopParams>(&spec)) {
     auto l = Loop::make(*p);
     if (!l) throw UsageError(invalid_parameter_message(l.error()));
-    return std::make_unique<Loop>(l.value());
+    return std::make_shared<Loop>(l.value());
+  }
+  if (const auto* f = std::get_if<FamilySpec>(&spec)) {
+    auto c = make_family(*f);
+    if (!c) throw UsageError(invalid_parameter_message(c.error()));
+    return c.value();
   }
   auto c = CompositeLoop::make(std::get<std::vector<CompositeTerm>>(spec));
   if (!c) throw UsageError(invalid_parameter_message(c.error()));
-  return std::make_unique<CompositeLoop>(c.value());
+  return std::make_shared<CompositeLoop>(c.value());
 }
 
 void write_output(const std::string& path, const std::string& text) {

@@ -29,7 +29,7 @@ std::string invalid_parameter_message(const ParamError& e, const std::string& so
 
 /// One loop as given.
 struct GivenLoop {
-  LoopSpec spec;  ///< plain or composite, already validated
+  LoopSpec spec;  ///< plain, composite or family, already validated
 };
 
 /// The loop-parameter options shared by every `spmscan loop` subcommand. They are registered on
@@ -42,7 +42,8 @@ class LoopArgs {
   LoopArgs(const LoopArgs&) = delete;
   LoopArgs& operator=(const LoopArgs&) = delete;
 
-  /// Adds --params, --phase-tilt-deg and one flag per key of the loop parameter object to `loop`.
+  /// Adds --params, --family, --param, --phase-tilt-deg and one flag per key of the loop
+  /// parameter object to `loop`.
   void add_to(CLI::App& loop);
   /// Every loop given: one per --params object (or array element), flags overriding file values;
   /// with no --params, one loop from the flags over the defaults. Throws UsageError.
@@ -57,16 +58,20 @@ class LoopArgs {
   struct Flag;
   std::vector<std::unique_ptr<Flag>> flags_;
   std::vector<std::string> params_files_;
+  std::string family_;
+  std::vector<std::string> param_values_;
   double phase_tilt_deg_ = 0.0;
   CLI::Option* phase_tilt_opt_ = nullptr;
+  CLI::Option* family_opt_ = nullptr;
+  CLI::Option* param_opt_ = nullptr;
 
   nlohmann::json overlay(nlohmann::json j, const std::string& where) const;
   LoopSpec finish(const nlohmann::json& j, const std::string& source,
                   const std::string& path) const;
 };
 
-/// The curve of a validated spec: a Loop or a CompositeLoop.
-std::unique_ptr<Curve> make_curve(const LoopSpec& spec);
+/// The curve of a validated spec: a Loop, a CompositeLoop or a FamilyCurve.
+std::shared_ptr<const Curve> make_curve(const LoopSpec& spec);
 
 /// Opens `path` for writing ("-" is stdout) and writes `text`; throws UsageError on failure.
 void write_output(const std::string& path, const std::string& text);

@@ -76,12 +76,26 @@ std::string creep_error(const ParamError& e) {
          (e.reason.empty() ? "" : " (" + e.reason + ")");
 }
 
-std::string compensate(const LoopParams& p, const CompensateOptions& o) {
-  const Loop loop = Loop::make(p).value();  // validated by the schema
-  auto made = HceAxis::make(loop);
+// The HCE of a plain loop (closed-form inverse) or of a family loop (HceAxis picks the closed
+// form for a smooth one, a branch table otherwise).
+HceAxis hce_of(const LoopSpec& spec) {
+  Result<HceAxis> made = ParamError{};
+  if (const auto* p = std::get_if<LoopParams>(&spec)) {
+    made = HceAxis::make(Loop::make(*p).value());  // validated by the schema
+  } else if (const auto* f = std::get_if<FamilySpec>(&spec)) {
+    const auto curve = make_family(*f);
+    if (!curve) throw UsageError(invalid_parameter_message(curve.error()));
+    made = HceAxis::make(*curve.value());
+  } else {
+    throw UsageError(
+        "spmscan loop compensate takes a plain or family loop: the HCE cannot invert a "
+        "composite loop (2020:27)");
+  }
   if (!made) throw UsageError("the HCE cannot invert this loop: " + made.error().message());
-  HceAxis axis = made.value();
+  return made.value();
+}
 
+std::string compensate(HceAxis axis, const CompensateOptions& o) {
   const Table t = read_table(o.file);
   int y_col = o.y_col != 0 ? o.y_col : t.named("y");
   if (y_col == 0) y_col = t.last_numeric(t.width() + 1);
@@ -149,7 +163,9 @@ void add_loop_compensate(CLI::App& loop, const LoopArgs& args) {
       "With --creep-gamma the targets first pass through the feed-forward inverse of the\n"
       "logarithmic creep law y = h·(1 + γ·log10(1 + t/t0)) over all past steps, which is reset\n"
       "at rest at the starting saturation point. Refused: Crescent loops (even n), whose drive\n"
-      "is not unique, Bat loops (y_abs, even y_power) and composite loops.\n"
+      "is not unique, Bat loops (y_abs, even y_power), composite loops, double and triple\n"
+      "loops; any other family (--family NAME, or a \"family\" object) is inverted by a\n"
+      "branch table.\n"
       "\n"
       "Examples:\n"
       "  spmscan loop fit data.csv --params-out loop.json > fit.json\n"
@@ -198,13 +214,7 @@ void add_loop_compensate(CLI::App& loop, const LoopArgs& args) {
   sub->add_option("--out,-o", o->out, "output file, '-' for stdout [default -]")->type_name("FILE");
   sub->callback([o, &args] {
     const GivenLoop g = args.one_loop("compensate");
-    const auto* p = std::get_if<LoopParams>(&g.spec);
-    if (!p) {
-      throw UsageError(
-          "spmscan loop compensate takes a plain loop: the HCE cannot invert a "
-          "composite loop (2020:27)");
-    }
-    write_output(o->out, compensate(*p, *o));
+    write_output(o->out, compensate(hce_of(g.spec), *o));
   });
 }
 

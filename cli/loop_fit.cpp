@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "fit/family_fit.hpp"
 #include "fit/fit.hpp"
 #include "model/loop.hpp"
 #include "plot.hpp"
@@ -25,6 +26,7 @@ struct FitCliOptions {
   double t_from = -kInf, t_to = kInf;
   double y_scale = 1.0;
   std::string model = "improved";
+  std::string family;  // empty: the smooth loop by fit_loop
   int m = 0, n = 0;
   bool no_shift = false, no_skew = false;
   bool compact = false;
@@ -212,6 +214,31 @@ ojson result_json(const FitResult& r, const Data& d, const FitCliOptions& o) {
   return j;
 }
 
+ojson family_result_json(const FamilyFitResult& r, const Data& d, const FitCliOptions& o) {
+  ojson j;
+  j["params"] = to_json(r.spec);
+  ojson se;
+  for (std::size_t i = 0; i < r.keys.size() && i < r.standard_errors.size(); ++i)
+    se[r.keys[i]] = sigma(r.standard_errors[i]);
+  j["uncertainty"] = std::move(se);
+  const ApproximationErrors& e = r.errors;
+  j["errors"] = {{"max_abs", e.max_abs},
+                 {"max_rel_percent", e.max_rel_percent},
+                 {"mean_rel_percent", e.mean_rel_percent},
+                 {"rms", e.rms},
+                 {"points", e.points}};
+  j["residual_std"] = r.residual_std;
+  j["iterations"] = r.iterations;
+  j["converged"] = r.converged;
+  j["family"] = o.family;
+  j["data"] = {{"source", d.table.source},
+               {"x_col", d.x_col},
+               {"y_col", d.y_col},
+               {"y_scale", o.y_scale},
+               {"rows", d.rows.size()}};
+  return j;
+}
+
 // An axis label: the column's header name if it has one, else its number.
 std::string column_label(const Data& d, const char* axis, int col, double scale) {
   const Table& t = d.table;
@@ -338,6 +365,10 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
                           "or omitted: chosen from 1, 3, 5"))
       ->check(CLI::Range(0, kMaxPower))
       ->type_name("INT");
+  sub->add_option("--family", o->family,
+                  wrapped("fit a loop of this family instead (fit_family: backlash_gain or a "
+                          "named Fig. 20 loop, 2020:47–56); --model, --m, --n do not apply"))
+      ->type_name("NAME");
   sub->add_flag("--no-shift", o->no_shift, "keep x0 = y0 = 0 instead of fitting the shift");
   sub->add_flag("--no-skew", o->no_skew, "improved model: keep the skew θ at 0");
   sub->add_option("--out,-o", o->out, "output file for the JSON, '-' for stdout [default -]")
@@ -382,6 +413,30 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
     }
     if (!o->plot.empty()) plot_format(o->plot);  // before the work, not after the JSON is out
     const Data d = read_data(*o);
+    if (!o->family.empty()) {
+      FamilyFitOptions fo;
+      fo.family = o->family;
+      const Result<FamilyFitResult> r = fit_family(d.x, d.y, fo);
+      if (!r) {
+        const ParamError& e = r.error();
+        throw UsageError(e.field == "family"
+                             ? "invalid option --family = " + e.value + ": allowed " + e.allowed
+                             : fit_error(e, d));
+      }
+      write_output(o->out, family_result_json(r.value(), d, *o).dump(o->compact ? -1 : 2) + "\n");
+      if (!o->params_out.empty()) write_output(o->params_out, to_json(r->spec).dump(2) + "\n");
+      if (!o->plot.empty()) {
+        PlotStyle s = o->style;
+        s.format = plot_format(o->plot);
+        const auto c = make_family(r->spec).value();  // fit_family returns a valid spec
+        if (s.title.empty()) s.title = o->family + " loop fitted to " + d.table.source;
+        if (s.x_label.empty()) s.x_label = column_label(d, "x", d.x_col, 1.0);
+        if (s.y_label.empty()) s.y_label = column_label(d, "y", d.y_col, o->y_scale);
+        PlotPoints points{d.x, d.y, "measured, " + std::to_string(d.rows.size()) + " points"};
+        write_output(o->plot, render_plot({family_curve(*c)}, s, {points}));
+      }
+      return;
+    }
     FitOptions fo;
     fo.model = o->model == "1995" ? FitModel::k1995 : FitModel::kImproved;
     fo.m = o->m;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "family/properties.hpp"
 #include "model/loop.hpp"
 #include "model/properties.hpp"
 #include "plot.hpp"
@@ -54,7 +55,7 @@ std::string equations(const LoopParams& p) {
 }
 
 std::string capitalized(std::string s) {
-  if (!s.empty()) s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
   return s;
 }
 
@@ -72,7 +73,7 @@ void remanence_marks(const Curve& c, PlotCurve& pc, bool symbolic) {
 
 PlotCurve plain_curve(const Loop& loop) {
   const LoopParams& p = loop.params();
-  PlotCurve pc{&loop, {}, {}};
+  PlotCurve pc{&loop, {}, {}, {}};
   const double d3 = p.dalpha3_rad, pi = std::numbers::pi;
   // σ = sin(α + Δα3) is 0 at the split points and ±1 at the saturation points (2020:23).
   const auto at = [&](double alpha) { return loop.at(alpha); };
@@ -129,7 +130,7 @@ PlotCurve plain_curve(const Loop& loop) {
 namespace {
 
 PlotCurve composite_curve(const CompositeLoop& c) {
-  PlotCurve pc{&c, {}, {}};
+  PlotCurve pc{&c, {}, {}, {}};
   const Intercepts xi = x_intercepts(c);
   for (int i = 0; i < xi.count; ++i) {
     pc.marks.push_back(
@@ -151,6 +152,60 @@ PlotCurve composite_curve(const CompositeLoop& c) {
                       ", area S = " + num(area_contour(c)));
   return pc;
 }
+
+// "key = value" for each parameter of a family, a few per legend line.
+std::vector<std::string> family_values(const FamilyCurve& c) {
+  std::vector<std::string> lines;
+  std::string line;
+  int on_line = 0;
+  for (const FamilyParam& p : c.info().params) {
+    std::string v = num(c.spec().get(p.key));
+    if (p.kind == ParamKind::kBoolean) v = c.spec().get(p.key) != 0.0 ? "true" : "false";
+    line += (line.empty() ? "" : ", ") + std::string(p.key) + " = " + v;
+    if (++on_line == 3) {
+      lines.push_back(line);
+      line.clear();
+      on_line = 0;
+    }
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+PlotCurve family_curve(const FamilyCurve& c) {
+  const FamilyProperties p = family_properties(c);
+  PlotCurve pc{&c, {}, {}, {}};
+  using K = MarkedPoint::Kind;
+  for (const AlphaPoint& q : p.corners) {
+    pc.knots.push_back({q.alpha, q.x, q.y});
+    pc.marks.push_back({K::kCorner, q.x, q.y, ""});
+  }
+  for (const AlphaPoint& q : p.split_points)
+    pc.marks.push_back({K::kSplit, q.x, 0.0, "(" + num(q.x) + ", 0)"});
+  for (const AlphaPoint& q : {p.saturation.upper, p.saturation.lower}) {
+    pc.marks.push_back({K::kSaturation, q.x, q.y, "(" + num(q.x) + ", " + num(q.y) + ")"});
+  }
+  for (const AlphaPoint& q : p.remanence_points)
+    pc.marks.push_back({K::kRemanence, 0.0, q.y, "(0, " + num(q.y) + ")"});
+  auto& L = pc.legend;
+  L.push_back(capitalized(c.info().title) + " (" + c.info().equations + ")");
+  for (const std::string& line : family_values(c))
+    L.push_back(line);
+  if (!c.spec().parts.empty()) {
+    L.push_back(std::to_string(c.spec().parts.size()) + " parts: " + c.spec().parts.front().family +
+                (c.spec().parts.size() > 1 ? ", …" : ""));
+  }
+  L.push_back(std::isfinite(p.remanence) ? "remanence c = " + num(p.remanence) +
+                                               ", Hy = " + num(p.hysteresis_percent) + " %"
+                                         : "no remanence: the loop does not cross x = 0");
+  L.push_back("area S = " + num(p.area_contour) +
+              (p.area_closed ? " (closed form " + std::string(p.area_closed->equation) + ")" : ""));
+  return pc;
+}
+
+namespace {
 
 std::string format_of(const PlotOptions& o) {
   if (!o.style.format.empty()) return o.style.format;
@@ -174,7 +229,9 @@ void add_loop_plot(CLI::App& loop, const LoopArgs& args) {
       "solid and the descending one dashed with arrows in the direction of travel (α\n"
       "increasing, counter-clockwise), the split points (±a, 0), saturation points (±bx, ±by)\n"
       "and remanence points (0, ±c) marked and labelled, and a legend with each loop's\n"
-      "parameters. Composite loops mark their numeric axis crossings.");
+      "parameters. Composite loops mark their numeric axis crossings. A family loop (--family\n"
+      "NAME, or a \"family\" object) is drawn through its corners (marked with triangles), with\n"
+      "its split, saturation and remanence points as found by `spmscan loop props`.");
   sub->add_option("--out,-o", o->out, "output file (.svg, .png or .pdf), '-' for stdout")
       ->required()
       ->type_name("FILE");
@@ -206,12 +263,20 @@ void add_loop_plot(CLI::App& loop, const LoopArgs& args) {
   sub->callback([o, &args] {
     PlotOptions opt = *o;
     opt.style.format = format_of(opt);
-    std::vector<std::unique_ptr<Curve>> owned;
+    std::vector<std::shared_ptr<const Curve>> owned;
     std::vector<PlotCurve> curves;
     std::string first_type;
-    for (const GivenLoop& g : args.loops()) {
+    const std::vector<GivenLoop> given = args.loops();
+    for (const GivenLoop& g : given) {
       owned.push_back(make_curve(g.spec));
-      if (const auto* l = dynamic_cast<const Loop*>(owned.back().get())) {
+      if (const auto* fc = dynamic_cast<const FamilyCurve*>(owned.back().get())) {
+        curves.push_back(family_curve(*fc));
+        if (first_type.empty()) first_type = fc->info().title;
+        if (opt.style.subtitle.empty() && given.size() == 1) {
+          opt.style.subtitle =
+              std::string(fc->info().name) + ": " + fc->info().equations + ", " + fc->info().figure;
+        }
+      } else if (const auto* l = dynamic_cast<const Loop*>(owned.back().get())) {
         curves.push_back(plain_curve(*l));
         if (first_type.empty()) first_type = loop_type_name(loop_type(l->params().n));
       } else {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "commands.hpp"
+#include "family/properties.hpp"
 #include "model/composite.hpp"
 #include "model/fourier.hpp"
 #include "model/loop.hpp"
@@ -164,6 +165,67 @@ ojson composite_props(const std::vector<CompositeTerm>& terms, ojson j) {
   return j;
 }
 
+ojson alpha_point(const AlphaPoint& p) {
+  return {{"alpha_rad", p.alpha}, {"x", p.x}, {"y", p.y}};
+}
+
+ojson alpha_points(const std::vector<AlphaPoint>& pts) {
+  ojson v = ojson::array();
+  for (const AlphaPoint& p : pts)
+    v.push_back(alpha_point(p));
+  return v;
+}
+
+// A half spread with no crossings is NaN, which JSON cannot hold: null.
+ojson finite(double v) {
+  return std::isfinite(v) ? ojson(v) : ojson(nullptr);
+}
+
+ojson family_props(const FamilyCurve& c, ojson j) {
+  const FamilyProperties p = family_properties(c);
+  const FamilyInfo& info = c.info();
+  j["family"] = {{"name", info.name},
+                 {"title", info.title},
+                 {"equations", info.equations},
+                 {"figure", info.figure}};
+  j["sub_loops"] = p.sub_loops;
+  ojson area;
+  if (p.area_closed) {
+    area["closed"] = {{"value", p.area_closed->value}, {"equation", p.area_closed->equation}};
+  } else {
+    area["closed"] = nullptr;
+  }
+  area["polygon"] = {
+      {"value", p.area_polygon}, {"exact", p.polygon_exact}, {"vertices", p.polygon_vertices}};
+  area["contour"] = {{"value", p.area_contour}, {"equation", "2020:78"}};
+  j["area"] = std::move(area);
+  j["corners"] = alpha_points(p.corners);
+  j["split_points"] = alpha_points(p.split_points);
+  j["saturation_points"] = {{"upper", alpha_point(p.saturation.upper)},
+                            {"lower", alpha_point(p.saturation.lower)}};
+  j["remanence_points"] = alpha_points(p.remanence_points);
+  j["coercivity"] = finite(p.coercivity);
+  j["remanence"] = finite(p.remanence);
+  j["y_scale"] = c.y_scale();
+  j["Hy_percent"] = finite(p.hysteresis_percent);
+  ojson derived = ojson::array();
+  for (const DerivedValue& d : p.derived)
+    derived.push_back({{"key", d.key}, {"value", d.value}, {"meaning", d.meaning}});
+  j["derived"] = std::move(derived);
+  j["methods"] = {{"area",
+                   "closed: the family's closed form; polygon: shoelace over the corners (exact "
+                   "when piecewise linear) or over 65536 points with the corners inserted; "
+                   "contour: ∮ x dy (2020:78) by the midpoint rule between corners, jumps as "
+                   "straight segments"},
+                  {"split_points", "crossings of y = 0, jumps crossing on their straight segment"},
+                  {"remanence_points", "crossings of x = 0"},
+                  {"coercivity", "half the spread of the split points' x"},
+                  {"remanence", "half the spread of the remanence points' y"},
+                  {"Hy_percent", "remanence/y_scale·100 % (1995:12)"},
+                  {"saturation_points", "the family's own (exact or by search)"}};
+  return j;
+}
+
 }  // namespace
 
 void add_loop_props(CLI::App& loop, const LoopArgs& args) {
@@ -178,7 +240,12 @@ void add_loop_props(CLI::App& loop, const LoopArgs& args) {
       "fourier {A, B, order, method} with A[k], B[k] from k = 0 (x = A0/2 + Σ A_k cos kα + B_k\n"
       "sin kα), and methods: for each property, the closed form used or how it was computed.\n"
       "Closed forms are used where they exist, numeric methods otherwise. Composite loops\n"
-      "(2020:27) get the numeric properties only, Hy normalized by max |ȳ| (y_scale).");
+      "(2020:27) get the numeric properties only, Hy normalized by max |ȳ| (y_scale).\n"
+      "A family loop (--family NAME, or a \"family\" object) gets: family {name, title,\n"
+      "equations, figure}, sub_loops, area {closed {value, equation} or null, polygon {value,\n"
+      "exact, vertices}, contour {value, equation}}, corners, split_points, remanence_points\n"
+      "[{alpha_rad, x, y}], saturation_points {upper, lower}, coercivity, remanence, y_scale,\n"
+      "Hy_percent, derived [{key, value, meaning}] and methods.");
   sub->add_option("--out,-o", o->out, "output file, '-' for stdout [default -]")->type_name("FILE");
   sub->add_flag("--compact", o->compact, "print the JSON on one line instead of indented");
   sub->callback([o, &args] {
@@ -187,6 +254,9 @@ void add_loop_props(CLI::App& loop, const LoopArgs& args) {
     j["params"] = to_json(g.spec);
     if (const auto* p = std::get_if<LoopParams>(&g.spec)) {
       j = plain_props(*p, std::move(j));
+    } else if (std::holds_alternative<FamilySpec>(g.spec)) {
+      const auto c = std::dynamic_pointer_cast<const FamilyCurve>(make_curve(g.spec));
+      j = family_props(*c, std::move(j));
     } else {
       j = composite_props(std::get<std::vector<CompositeTerm>>(g.spec), std::move(j));
     }

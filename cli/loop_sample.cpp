@@ -126,7 +126,7 @@ void add_loop_sample(CLI::App& loop, const LoopArgs& args) {
   sub->add_option("--out,-o", o->out, "output file, '-' for stdout [default -]")->type_name("FILE");
   sub->callback([o, &args] {
     const GivenLoop g = args.one_loop("sample");
-    const std::unique_ptr<Curve> c = make_curve(g.spec);
+    const std::shared_ptr<const Curve> c = make_curve(g.spec);
     const std::vector<double> alphas = sample_alphas(*c, *o);
     write_output(o->out,
                  format_of(*o) == "json" ? json_text(*c, alphas, g, o->branch) : csv(*c, alphas));

@@ -39,7 +39,10 @@ constexpr const char* kLoopFooter =
                      y(α) = by·sin(α + Δα3) + y0
 with â, b̂x corrected (2020:23) so that the split points stay at (±a, 0) and the saturation
 points at (±bx, ±by). Tilt (2020:14, 29, 30), the Bat and Astro forms (2020:26) and composite
-loops (2020:27) are keys of the loop parameter object (docs/loop-schema.md).
+loops (2020:27) are keys of the loop parameter object (docs/loop-schema.md). The 2020 paper's
+families (piecewise-linear, hybrid, double and triple loops) are chosen by name:
+--family NAME with --param KEY=VALUE, or a --params file {"family": NAME, …};
+`spmscan loop families` lists them.
 
 Loop parameters come from --params FILE ('-' reads stdin) and from the flags, which override
 the file's values; unset keys take their defaults. Angles are in radians except
@@ -50,6 +53,8 @@ Examples:
   spmscan loop sample --m 3 --n 3 --count 100 > loop.csv
   spmscan loop sample --branch descending --step-rad 0.01 --format json
   spmscan loop props --a 32.6 --bx 300 --by 955 --m 3 --n 1
+  spmscan loop props --family sum --param parts/1/n=1
+  spmscan loop families --json
   echo '{"a": 0.1, "n": 2}' | spmscan loop props --params - --m 5
   spmscan loop plot --params leaf.json --params classical.json --out loops.svg
   spmscan loop plot --phase-tilt-deg 20 --out tilted.png --title "Tilted classical loop"
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
   spmscan::cli::add_loop_plot(*loop, args);
   spmscan::cli::add_loop_fit(*loop, args);
   spmscan::cli::add_loop_compensate(*loop, args);
+  spmscan::cli::add_loop_families(*loop);
   loop->footer(kLoopFooter);  // set after the subcommands, which would inherit it
 
   // The client commands inherit the client footer; the top help shows both.

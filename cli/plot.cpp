@@ -113,11 +113,24 @@ struct Pt {
   double x, y;
 };
 
-std::vector<Pt> branch_polyline(const Curve& c, Branch b, int samples, const Frame& f) {
+// One branch, α from its start over π, through the knots that lie inside it.
+std::vector<Pt> branch_polyline(const PlotCurve& pc, Branch b, int samples, const Frame& f) {
+  const Curve& c = *pc.curve;
+  const double a0 = c.branch_start(b), pi = std::numbers::pi;
+  std::vector<std::array<double, 3>> inside;  // knots as offsets from a0 in (0, π)
+  for (const auto& k : pc.knots) {
+    const double d = std::fmod(std::fmod(k[0] - a0, 2 * pi) + 2 * pi, 2 * pi);
+    if (d > 0.0 && d < pi) inside.push_back({d, k[1], k[2]});
+  }
+  std::stable_sort(inside.begin(), inside.end(),
+                   [](const auto& u, const auto& v) { return u[0] < v[0]; });
   std::vector<Pt> pts;
-  const double a0 = c.branch_start(b);
+  std::size_t next = 0;
   for (int i = 0; i <= samples; ++i) {
-    const CurvePoint<double> p = c.at(a0 + std::numbers::pi * i / samples);
+    const double d = pi * i / samples;
+    for (; next < inside.size() && inside[next][0] < d; ++next)
+      pts.push_back({f.px(inside[next][1]), f.py(inside[next][2])});
+    const CurvePoint<double> p = c.at(a0 + d);
     pts.push_back({f.px(p.x), f.py(p.y)});
   }
   return pts;
@@ -169,6 +182,12 @@ void marker_path(cairo_t* cr, MarkedPoint::Kind k, double x, double y) {
       cairo_line_to(cr, x + 1.35 * r, y);
       cairo_line_to(cr, x, y + 1.35 * r);
       cairo_line_to(cr, x - 1.35 * r, y);
+      cairo_close_path(cr);
+      break;
+    case MarkedPoint::Kind::kCorner:
+      cairo_move_to(cr, x, y - 0.8 * r);
+      cairo_line_to(cr, x + 0.8 * r, y + 0.6 * r);
+      cairo_line_to(cr, x - 0.8 * r, y + 0.6 * r);
       cairo_close_path(cr);
       break;
   }
@@ -379,8 +398,14 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
                {"descending branch", -1},
                {"split point (±a, 0)", 0},
                {"saturation point (±bx, ±by)", 1},
-               {"remanence point (0, ±c)", 2}};
+               {"remanence point (0, ±c)", 2},
+               {"corner (kink or end of a jump)", 3}};
+  const bool corners = std::any_of(curves.begin(), curves.end(), [](const PlotCurve& c) {
+    return std::any_of(c.marks.begin(), c.marks.end(),
+                       [](const MarkedPoint& m) { return m.kind == MarkedPoint::Kind::kCorner; });
+  });
   for (const auto& it : items) {
+    if (it.kind == 3 && !corners) continue;
     if (it.kind < 0) {
       legend_line(cr, x0 + pad, y + 6, key, it.kind == -1);
     } else if (s.marks) {
@@ -447,7 +472,7 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<P
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const Rgb c = kPalette[i % std::size(kPalette)];
     for (Branch b : {Branch::kDescending, Branch::kAscending}) {
-      const auto pts = branch_polyline(*curves[i].curve, b, s.samples, f);
+      const auto pts = branch_polyline(curves[i], b, s.samples, f);
       const bool dashed = b == Branch::kDescending;
       set(cr, c);
       cairo_set_line_width(cr, points.empty() ? 2.2 : 1.8);  // thinner over data: it shows
@@ -479,7 +504,7 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<P
       for (const auto& m : curves[i].marks) {
         marker(cr, m.kind, f.px(m.x), f.py(m.y), c);
         set(cr, darker(c));
-        labels.place(cr, m.label, {f.px(m.x), f.py(m.y)}, centre);
+        if (!m.label.empty()) labels.place(cr, m.label, {f.px(m.x), f.py(m.y)}, centre);
       }
     }
   }

@@ -1,6 +1,7 @@
 // plot.hpp: drawing loops with cairo — axes, both branches with direction arrows, marked points.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,13 +11,14 @@
 
 namespace spmscan {
 class Loop;
-}
+class FamilyCurve;
+}  // namespace spmscan
 
 namespace spmscan::cli {
 
 /// A point of a loop to mark and label, e.g. the split point (a, 0).
 struct MarkedPoint {
-  enum class Kind { kSplit, kSaturation, kRemanence };
+  enum class Kind { kSplit, kSaturation, kRemanence, kCorner };
   Kind kind;          ///< decides the marker's shape
   double x, y;        ///< where, in data units
   std::string label;  ///< the text beside it, e.g. "+a" or "(bx, by)"
@@ -27,6 +29,9 @@ struct PlotCurve {
   const Curve* curve;               ///< the loop (not owned)
   std::vector<MarkedPoint> marks;   ///< split, saturation and remanence points
   std::vector<std::string> legend;  ///< legend lines: a heading, then the parameters
+  /// Points with their α the drawn polyline passes exactly, in α order: a family's corners
+  /// (both ends of a jump in turn), so that kinks stay sharp and jumps straight.
+  std::vector<std::array<double, 3>> knots;
 };
 
 /// Measured points drawn as dots under the loops, e.g. the data a loop was fitted to. At most
@@ -62,5 +67,8 @@ std::string render_plot(const std::vector<PlotCurve>& curves, const PlotStyle& s
 /// A plain loop as `spmscan loop plot` draws it: its split, saturation and remanence points and
 /// its legend (type, parameters, remanence, area); defined in loop_plot.cpp.
 PlotCurve plain_curve(const Loop& loop);
+/// A family loop as `spmscan loop plot` draws it: its corners, split, saturation and remanence
+/// points, and a legend (family, parameters, area, remanence); defined in loop_plot.cpp.
+PlotCurve family_curve(const FamilyCurve& c);
 
 }  // namespace spmscan::cli

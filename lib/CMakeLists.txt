@@ -12,8 +12,9 @@ target_include_directories(spmscan_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(spmscan_model PUBLIC cxx_std_20)
 
 # spmscan_schema: the loop parameter object as JSON (parsing, printing; no I/O).
-add_library(spmscan_schema STATIC schema/loop_json.cpp)
-target_link_libraries(spmscan_schema PUBLIC spmscan_model nlohmann_json::nlohmann_json)
+add_library(spmscan_schema STATIC schema/family_json.cpp schema/loop_json.cpp)
+target_link_libraries(spmscan_schema PUBLIC spmscan_family spmscan_model
+                      nlohmann_json::nlohmann_json)
 
 # spmscan_family: the loop families of the 2020 paper by name — pulses, piecewise-linear,
 # hybrid, double and triple loops (pure).

@@ -79,6 +79,12 @@ ParamError unknown_key(const std::string& path, const json& v, const std::vector
   return {path, v.dump(), "one of the keys " + key_list(ok), "unknown key"};
 }
 
+// A family loop where only a plain one is accepted (a term's loop, the daemon's axes).
+ParamError family_not_here(const std::string& at, const json& v) {
+  return {at, v.dump(), "a plain loop object here (no \"family\" key)",
+          "a family loop is not accepted here: only smooth loops"};
+}
+
 // An integer field: JSON integers, and floats with no fractional part (3.0 is 3, 3.5 is not).
 // Values far outside any power's range are rejected here, before the cast to int could overflow.
 Result<int> integer_from_json(const json& v, const std::string& path, const std::string& allowed) {
@@ -133,9 +139,12 @@ Result<LoopParams> read_loop_keys(const json& j, const std::string& path) {
       if (name == k.name) key = &k;
     }
     if (key == nullptr) {
-      return name == "terms" ? ParamError{at, v.dump(), "a plain loop object here",
-                                          "composite loops cannot be nested"}
-                             : unknown_key(at, v, loop_key_names());
+      if (name == "terms") {
+        return ParamError{at, v.dump(), "a plain loop object here",
+                          "composite loops cannot be nested"};
+      }
+      if (name == "family") return family_not_here(at, v);
+      return unknown_key(at, v, loop_key_names());
     }
     if (auto* d = std::get_if<double LoopParams::*>(&key->member)) {
       auto r = number_from_json(v, at, key->allowed);
@@ -229,6 +238,11 @@ Result<std::vector<CompositeTerm>> composite_from_json(const json& j, const std:
 }  // namespace
 
 Result<LoopSpec> loop_spec_from_json(const json& j, const std::string& path) {
+  if (j.is_object() && j.contains("family")) {
+    auto f = family_spec_from_json(j, path);
+    if (!f) return f.error();
+    return LoopSpec{f.value()};
+  }
   if (j.is_object() && j.contains("terms")) {
     auto c = composite_from_json(j, path);
     if (!c) return c.error();
@@ -244,6 +258,8 @@ Result<LoopParams> loop_params_from_json(const json& j, const std::string& path)
     return ParamError{child(path, "terms"), j.at("terms").dump(), "a plain loop object",
                       "a composite loop is not accepted here"};
   }
+  if (j.is_object() && j.contains("family"))
+    return family_not_here(child(path, "family"), j.at("family"));
   return plain_from_json(j, path);
 }
 

@@ -77,6 +77,27 @@ TEST_F(CliFamily, EveryFamilySamplesPropsAndPlots) {
     EXPECT_NE(md.out.find("| `" + name + "` |"), std::string::npos) << name;
 }
 
+// Three cycles sampled from a backlash with gain, fitted back by `loop fit --family`.
+TEST_F(CliFamily, FitRecoversTheBacklashWithGainItSampled) {
+  const auto one = run({"loop", "sample", "--family", "backlash_gain", "--param", "a=0.15",
+                        "--param", "gamma_deg=12", "--count", "300", "--format", "csv"});
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const std::string header = one.out.substr(0, one.out.find('\n') + 1);
+  const std::string rows = one.out.substr(header.size());
+  const auto data = write("three.csv", header + rows + rows + rows);
+  const auto r = run({"loop", "fit", "--family", "backlash_gain", data.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["params"]["family"], "backlash_gain");
+  EXPECT_NEAR(j["params"]["a"].get<double>(), 0.15, 1e-6);
+  EXPECT_NEAR(j["params"]["gamma_deg"].get<double>(), 12.0, 1e-4);
+  EXPECT_NEAR(j["params"]["beta_deg"].get<double>(), 75.0, 1e-4);
+  EXPECT_LT(j["errors"]["mean_rel_percent"].get<double>(), 1e-6);
+  const auto bad = run({"loop", "fit", "--family", "relay", data.string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("family"), std::string::npos) << bad.err;
+}
+
 TEST_F(CliFamily, BadKeyOrValueExitsTwoNamingIt) {
   auto r = run({"loop", "props", "--family", "sum", "--param", "parts/0/q=1"});
   EXPECT_EQ(r.exit_code, 2);

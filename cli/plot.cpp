@@ -342,6 +342,30 @@ void legend_line(cairo_t* cr, double x, double y, Rgb c, bool dashed) {
   arrow(cr, {{x, y}, {x + 17, y}, {x + 34, y}, {x + 35, y}}, 0.55);
 }
 
+// t broken at spaces into pieces no wider than room at the font size (a single word wider
+// than room stays one piece, to be shrunk).
+std::vector<std::string> wrap_to_width(cairo_t* cr, const std::string& t, double size, bool bold,
+                                       double room) {
+  font(cr, size, bold);
+  std::vector<std::string> out;
+  std::string cur;
+  std::size_t i = 0;
+  while (i <= t.size()) {
+    const std::size_t j = std::min(t.find(' ', i), t.size());
+    const std::string word = t.substr(i, j - i);
+    const std::string next = cur.empty() ? word : cur + " " + word;
+    if (!cur.empty() && text_width(cr, next) > room) {
+      out.push_back(cur);
+      cur = word;
+    } else {
+      cur = next;
+    }
+    i = j + 1;
+  }
+  if (!cur.empty() || out.empty()) out.push_back(cur);
+  return out;
+}
+
 void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
             const std::vector<PlotPoints>& points, const PlotStyle& s, double x0, double y0,
             double width) {
@@ -363,9 +387,16 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
         cairo_fill(cr);
       }
       set(cr, k == 0 ? darker(c) : kInk);
-      fit_font(lines[k], k == 0 ? 13.5 : 12.5, k == 0, width - 2 * pad - indent);
-      text(cr, lines[k], x0 + pad + indent, y, 0.0, 0.0);
-      y += line;
+      // A long heading (a family's title) wraps at spaces rather than shrinking out of
+      // legibility; the parameter lines shrink to fit.
+      const double size = k == 0 ? 13.5 : 12.5, room = width - 2 * pad - indent;
+      const std::vector<std::string> pieces =
+          k == 0 ? wrap_to_width(cr, lines[k], size, true, room) : std::vector{lines[k]};
+      for (const std::string& piece : pieces) {
+        fit_font(piece, size, k == 0, room);
+        text(cr, piece, x0 + pad + indent, y, 0.0, 0.0);
+        y += line;
+      }
     }
     y += 8;
   }

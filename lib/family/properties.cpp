@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include "family/triangle_corners.hpp"
 #include "model/brent.hpp"
 #include "model/properties.hpp"
 
@@ -88,16 +89,6 @@ std::vector<AlphaPoint> smooth_crossings(const FamilyCurve& c, bool zero_y) {
   return out;
 }
 
-double shoelace(const std::vector<AlphaPoint>& v) {
-  double twice = 0.0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const AlphaPoint& p = v[i];
-    const AlphaPoint& q = v[(i + 1) % v.size()];
-    twice += p.x * q.y - q.x * p.y;
-  }
-  return 0.5 * twice;
-}
-
 }  // namespace
 
 std::vector<AlphaPoint> loop_outline(const FamilyCurve& c, int samples) {
@@ -128,7 +119,7 @@ std::vector<AlphaPoint> loop_outline(const FamilyCurve& c, int samples) {
 }
 
 double family_area_polygon(const FamilyCurve& c, int samples) {
-  return shoelace(loop_outline(c, samples));
+  return polygon_area(loop_outline(c, samples));
 }
 
 double family_area_contour(const FamilyCurve& c, int samples) {
@@ -227,7 +218,7 @@ FamilyProperties family_properties(const FamilyCurve& c) {
   r.polygon_exact = c.piecewise_linear() && !r.corners.empty();
   const std::vector<AlphaPoint> outline = loop_outline(c);
   r.polygon_vertices = static_cast<int>(outline.size());
-  r.area_polygon = shoelace(outline);
+  r.area_polygon = polygon_area(outline);
   r.area_contour = family_area_contour(c);
   r.split_points = axis_crossings(c, true);
   r.remanence_points = axis_crossings(c, false);

@@ -62,21 +62,7 @@ double TriangleFamily::branch_start(Branch b) const {
 }
 
 std::vector<AlphaPoint> TriangleFamily::corners() const {
-  const double start = branch_start(Branch::kAscending);
-  // tri_c(α + Δα1) turns at α + Δα1 = 0, T/2; tri_s(α + Δα) at α + Δα = T/4, 3T/4.
-  std::vector<double> alphas;
-  for (int k = 0; k < 2; ++k) {
-    alphas.push_back(alpha_in_period(k * kT / 2.0 - d1_, start));
-    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d2_, start));
-    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d3_, start));
-  }
-  std::sort(alphas.begin(), alphas.end());
-  std::vector<AlphaPoint> pts;
-  for (double al : alphas) {
-    const CurvePoint<double> p = at(al);
-    pts.push_back({al, p.x, p.y});
-  }
-  return tidy_corners(std::move(pts));
+  return triangle_pulse_corners(*this, branch_start(Branch::kAscending), d1_, d2_, d3_);
 }
 
 SaturationPoints TriangleFamily::saturation() const {

@@ -45,4 +45,23 @@ double alpha_in_period(double alpha, double start) {
   return start + (r < 0.0 ? r + kPulsePeriod : r);
 }
 
+std::vector<AlphaPoint> triangle_pulse_corners(const FamilyCurve& c, double start, double d1,
+                                               double d2, double d3) {
+  // tri_c(α + Δα1) turns at α + Δα1 = 0, T/2; tri_s(α + Δα) at α + Δα = T/4, 3T/4.
+  constexpr double kT = kPulsePeriod;
+  std::vector<double> alphas;
+  for (int k = 0; k < 2; ++k) {
+    alphas.push_back(alpha_in_period(k * kT / 2.0 - d1, start));
+    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d2, start));
+    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d3, start));
+  }
+  std::sort(alphas.begin(), alphas.end());
+  std::vector<AlphaPoint> pts;
+  for (double al : alphas) {
+    const CurvePoint<double> p = c.at(al);
+    pts.push_back({al, p.x, p.y});
+  }
+  return tidy_corners(std::move(pts));
+}
+
 }  // namespace spmscan

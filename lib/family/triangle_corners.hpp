@@ -19,4 +19,9 @@ double polygon_area(const std::vector<AlphaPoint>& corners);
 /// α reduced into [start, start + 2π).
 double alpha_in_period(double alpha, double start);
 
+/// The corners of a loop of triangle pulses tri_c(α + Δα1), tri_s(α + Δα2), tri_s(α + Δα3)
+/// (2020:40, 43): where each pulse turns, in α order from start, evaluated on c and tidied.
+std::vector<AlphaPoint> triangle_pulse_corners(const FamilyCurve& c, double start, double d1,
+                                               double d2, double d3);
+
 }  // namespace spmscan

@@ -58,20 +58,7 @@ Result<std::shared_ptr<const FamilyCurve>> TriangleInverseFamily::make(const Fam
 }
 
 std::vector<AlphaPoint> TriangleInverseFamily::corners() const {
-  std::vector<double> alphas;
-  const double from = branch_start(Branch::kAscending);
-  for (int k = 0; k < 2; ++k) {
-    alphas.push_back(alpha_in_period(k * kT / 2.0 - d1_, from));
-    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d2_, from));
-    alphas.push_back(alpha_in_period(kT / 4.0 + k * kT / 2.0 - d3_, from));
-  }
-  std::sort(alphas.begin(), alphas.end());
-  std::vector<AlphaPoint> pts;
-  for (double al : alphas) {
-    const CurvePoint<double> p = at(al);
-    pts.push_back({al, p.x, p.y});
-  }
-  return tidy_corners(std::move(pts));
+  return triangle_pulse_corners(*this, branch_start(Branch::kAscending), d1_, d2_, d3_);
 }
 
 double TriangleInverseFamily::branch_start(Branch b) const {

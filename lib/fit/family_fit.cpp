@@ -1,5 +1,6 @@
 // family_fit.cpp: input checks, the families it can fit, Levenberg–Marquardt, errors, uncertainty.
 #include "fit/family_fit.hpp"
+#include "fit/data_check.hpp"
 
 #include <unsupported/Eigen/NonLinearOptimization>
 
@@ -24,8 +25,6 @@ using fit_detail::FamilyResiduals;
 
 namespace {
 
-// Fewer points than this cannot pin down five parameters and two branches.
-constexpr std::size_t kMinPoints = 20;
 // Bounds of the bx anchor's weight: at least a data point's, at most this (an exact drive).
 constexpr double kMaxAnchorWeight = 100;
 // Smallest relative noise and turning-value error assumed (noise-free synthetic data).
@@ -38,10 +37,6 @@ constexpr double kRelStep = 1e-6;
 constexpr std::array<std::string_view, 5> kKeys{"a", "bx", "by", "beta_deg", "gamma_deg"};
 // Points of α at which the family's drive is compared with bx·tri_s α.
 constexpr int kDriveChecks = 24;
-
-std::string points(std::size_t n) {
-  return std::to_string(n) + (n == 1 ? " point" : " points");
-}
 
 // Why the family cannot be fitted (empty: it can): its keys must be those of (2020:47), its
 // drive x = bx·tri_s α and its y continuous in α — a relay's jump sits between two samples, the
@@ -109,28 +104,6 @@ Result<bool> check_options(const FamilyFitOptions& o) {
   return true;
 }
 
-Result<bool> check_data(std::span<const double> x, std::span<const double> y) {
-  const std::size_t n = x.size();
-  if (y.size() != n) {
-    return ParamError{"y", points(y.size()), "as many points as x (" + points(n) + ")", {}};
-  }
-  if (n < kMinPoints) return ParamError{"x", points(n), "at least " + points(kMinPoints), {}};
-  for (const auto& [name, v] : {std::pair{"x", x}, std::pair{"y", y}}) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(v[i])) {
-        return ParamError{name, num(v[i]), "finite numbers",
-                          std::string(name) + "[" + std::to_string(i) + "] is not finite"};
-      }
-    }
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    if (*lo == *hi) {
-      return ParamError{name, num(*lo) + " at every point", "at least two different values",
-                        "a constant column holds no loop"};
-    }
-  }
-  return true;
-}
-
 // Eigen's Levenberg–Marquardt functor over the fitted keys.
 struct LmFunctor {
   using Scalar = double;
@@ -169,7 +142,7 @@ Result<FamilyFitResult> fit_family(std::span<const double> x, std::span<const do
   if (auto r = check_options(options); !r) return r.error();
   const auto info = check_family(options.family);
   if (!info) return info.error();
-  if (auto r = check_data(x, y); !r) return r.error();
+  if (auto r = check_fit_data(x, y); !r) return r.error();
   const Directions xd = find_directions(x, options.reversals);
   const auto data = fit_detail::read_family_data(x, y, xd);
   if (!data) return data.error();

@@ -1,5 +1,6 @@
 // fit.cpp: input checks, the stages of the fit, the (m, n) search and the uncertainties.
 #include "fit/fit.hpp"
+#include "fit/data_check.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -31,8 +32,6 @@ using fit_detail::Theta;
 
 namespace {
 
-// Fewer points than this cannot pin down up to 8 parameters and the branches.
-constexpr std::size_t kMinPoints = 20;
 // Each branch needs at least this many points.
 constexpr std::size_t kMinBranchPoints = 5;
 // Bounds of the anchor weights: at least a data point's, at most this (an exact turning value).
@@ -44,10 +43,6 @@ std::string num(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-std::string points(std::size_t n) {
-  return std::to_string(n) + (n == 1 ? " point" : " points");
 }
 
 // Affine map between data units and fit coordinates, v_fit = (v − c)/s.
@@ -114,30 +109,6 @@ Result<bool> check_options(const FitOptions& o) {
   }
   if (o.max_evaluations < 1) {
     return ParamError{"max_evaluations", std::to_string(o.max_evaluations), "≥ 1", {}};
-  }
-  return true;
-}
-
-Result<bool> check_data(std::span<const double> x, std::span<const double> y) {
-  const std::size_t n = x.size();
-  if (y.size() != n) {
-    return ParamError{"y", points(y.size()), "as many points as x (" + points(n) + ")", {}};
-  }
-  if (n < kMinPoints) {
-    return ParamError{"x", points(n), "at least " + points(kMinPoints), {}};
-  }
-  for (const auto& [name, v] : {std::pair{"x", x}, std::pair{"y", y}}) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(v[i])) {
-        return ParamError{name, num(v[i]), "finite numbers",
-                          std::string(name) + "[" + std::to_string(i) + "] is not finite"};
-      }
-    }
-    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    if (*lo == *hi) {
-      return ParamError{name, num(*lo) + " at every point", "at least two different values",
-                        "a constant column holds no loop"};
-    }
   }
   return true;
 }
@@ -289,7 +260,7 @@ const char* fit_status_name(FitStatus s) {
 Result<FitResult> fit_loop(std::span<const double> x, std::span<const double> y,
                            const FitOptions& options) {
   if (auto r = check_options(options); !r) return r.error();
-  if (auto r = check_data(x, y); !r) return r.error();
+  if (auto r = check_fit_data(x, y); !r) return r.error();
   const std::size_t count = x.size();
 
   const Directions xd = find_directions(x, options.reversals);
@@ -306,10 +277,11 @@ Result<FitResult> fit_loop(std::span<const double> x, std::span<const double> y,
     const auto rising = static_cast<std::size_t>(std::count(d->dir.begin(), d->dir.end(), 1));
     const std::size_t fewest = std::min(rising, count - rising);
     if (fewest < kMinBranchPoints) {
-      return ParamError{name,
-                        points(fewest) + (rising < count - rising ? " rising" : " falling"),
-                        "at least " + points(kMinBranchPoints) + " in each direction",
-                        {}};
+      return ParamError{
+          name,
+          fit_points_text(fewest) + (rising < count - rising ? " rising" : " falling"),
+          "at least " + fit_points_text(kMinBranchPoints) + " in each direction",
+          {}};
     }
   }
   // Fit coordinates: the data's extent maps to [−1, 1] in both x and y.
@@ -362,7 +334,7 @@ Result<FitResult> fit_loop(std::span<const double> x, std::span<const double> y,
   }
   const Candidate* pick = choose(cands, options);
   if (!pick) {
-    return ParamError{"x, y", points(count), "points that some loop of the model can fit",
+    return ParamError{"x, y", fit_points_text(count), "points that some loop of the model can fit",
                       "no (m, n) candidate gave a valid loop"};
   }
   const auto winner = static_cast<std::size_t>(pick - cands.data());

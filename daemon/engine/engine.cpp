@@ -93,6 +93,11 @@ struct Engine::Impl {
       : setup(st), driver(d), info(i), hard(h), settings(first.settings), snaps(first) {}
 
   void loop();
+  void begin_periods(bool sched_fifo);  // resets the period state before the first period
+  /// One RT period woken at `now` for `deadline` (ns): commands, render, write, status.
+  /// Returns the periods missed (now − deadline ≥ one period), which the caller skips.
+  std::int64_t period(std::int64_t now, std::int64_t deadline);
+  std::int64_t clock_now() const;  // CLOCK_MONOTONIC, or the simulated clock when offline
   State effective_state(const Status& s) const;
   Result<bool> send(const Command& c, State expect);
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
@@ -116,6 +121,14 @@ struct Engine::Impl {
   std::unique_ptr<Renderer> renderer;
 
   std::size_t lead = 0, fifo = 0;
+  // The period state, touched only by whichever thread runs period().
+  std::int64_t period_ns = 0;
+  std::uint64_t fault_samples = 0;
+  std::int64_t written_at = 0;
+  std::uint32_t queued_after = 0;
+  // Offline mode (start_offline): the caller's thread runs the periods on a simulated clock.
+  bool offline = false;
+  std::int64_t offline_ns = 0, offline_deadline = 0;
   pthread_t thread{};
   bool running = false, locked = false;
   std::atomic<bool> quit{false}, is_ready{false};
@@ -125,86 +138,101 @@ struct Engine::Impl {
   mutable std::int64_t seen_at_ns = 0;
 };
 
+void Engine::Impl::begin_periods(bool sched_fifo) {
+  Status& st = renderer->status();
+  st.sched_fifo = sched_fifo;
+  st.memory_locked = report.memory_locked;
+  period_ns = std::llround(setup.period_s * 1e9);
+  fault_samples =
+      static_cast<std::uint64_t>(std::ceil(setup.underrun_fault_s * setup.sample_rate_hz));
+  written_at = 0;
+  queued_after = 0;
+}
+
 void Engine::Impl::loop() {
   rt_thread_begin(setup.stack_bytes);
-  Renderer& r = *renderer;
-  Status& st = r.status();
   int policy = 0;
   sched_param sp{};
-  st.sched_fifo = pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO;
-  st.memory_locked = report.memory_locked;
-  const std::int64_t period_ns = std::llround(setup.period_s * 1e9);
-  const double fs = setup.sample_rate_hz;
-  const auto fault_samples = static_cast<std::uint64_t>(std::ceil(setup.underrun_fault_s * fs));
-  std::int64_t written_at = 0;
-  std::uint32_t queued_after = 0;
+  begin_periods(pthread_getschedparam(pthread_self(), &policy, &sp) == 0 && policy == SCHED_FIFO);
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   while (!quit.load(std::memory_order_acquire)) {
     add_ns(&next, period_ns);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
     }
-    const std::int64_t now = mono_ns();
-    const std::int64_t late = std::max<std::int64_t>(0, now - ts_ns(next));
-    const auto late_us = static_cast<std::uint64_t>(late / 1000);
-    int bin = 0;
-    while (bin + 1 < kLatencyBins && (late_us >> (bin + 1)) != 0)
-      ++bin;
-    ++st.wake_latency_hist[bin];
-    st.wake_latency_max_us =
-        std::max<std::uint32_t>(st.wake_latency_max_us, static_cast<std::uint32_t>(late_us));
-    if (late >= period_ns) {  // skip the missed periods: the next deadline lies ahead
-      const std::int64_t missed = late / period_ns;
-      st.overruns += static_cast<std::uint64_t>(missed);
-      add_ns(&next, missed * period_ns);
-      events.try_push({Event::Kind::kOverrun, r.state(), st.fault, st.frame, st.heartbeat});
-    }
-
-    if (estop.exchange(false, std::memory_order_acq_rel)) r.fault(Fault::kEmergencyStop);
-    if (snaps.update()) r.use(snaps.read());
-    Command c;
-    for (std::size_t k = 0; k < kCommandsPerPeriod && commands.try_pop(c); ++k) {
-      if (!r.command(c)) ++st.commands_refused;
-      ++st.commands_done;
-    }
-
-    // Samples the output lacked: the time since the last write minus what it left queued,
-    // judged when the driver is found dry and when it says so (kUnderrun).
-    auto account_lost = [&](std::int64_t t) {
-      if (written_at == 0) return;
-      const double lost = std::floor(static_cast<double>(t - written_at) * 1e-9 * fs -
-                                     static_cast<double>(queued_after));
-      if (lost >= 1.0) r.output_lost(static_cast<std::uint64_t>(lost), fault_samples);
-      written_at = t;
-      queued_after = 0;
-    };
-    const std::uint32_t queued = driver.queued_samples();
-    if (queued == 0) account_lost(now);
-    std::size_t want = lead > queued ? lead - queued : 0;
-    if (fifo > 0) want = std::min<std::size_t>(want, fifo > queued ? fifo - queued : 0);
-    OutputBlock block;
-    const std::size_t n = r.render(want, &block);
-    const std::int64_t t0 = mono_ns();
-    const DriverCode code = n > 0 ? driver.write(block) : DriverCode::kOk;
-    const std::int64_t t1 = mono_ns();
-    const auto d = static_cast<std::uint32_t>(std::min<std::int64_t>(t1 - t0, 0xFFFFFFFF));
-    st.stage_last.driver_ns = d;
-    st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
-    if (code == DriverCode::kUnderrun) account_lost(t1);
-    r.driver_result(code, setup.lead_periods);
-    if (n > 0) {
-      written_at = t1;
-      queued_after = driver.queued_samples();
-    }
-    st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
-    st.state = r.state();
-    ++st.heartbeat;
-    status.store(st);
-    for (const Event& e : r.events())
-      events.try_push(e);  // a full ring drops the event: the RT thread never waits
-    r.clear_events();
-    is_ready.store(true, std::memory_order_release);
+    // Skip the missed periods: the next deadline lies ahead.
+    add_ns(&next, period(mono_ns(), ts_ns(next)) * period_ns);
   }
+}
+
+std::int64_t Engine::Impl::clock_now() const {
+  return offline ? offline_ns : mono_ns();
+}
+
+std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
+  Renderer& r = *renderer;
+  Status& st = r.status();
+  const double fs = setup.sample_rate_hz;
+  const std::int64_t late = std::max<std::int64_t>(0, now - deadline);
+  const auto late_us = static_cast<std::uint64_t>(late / 1000);
+  int bin = 0;
+  while (bin + 1 < kLatencyBins && (late_us >> (bin + 1)) != 0)
+    ++bin;
+  ++st.wake_latency_hist[bin];
+  st.wake_latency_max_us =
+      std::max<std::uint32_t>(st.wake_latency_max_us, static_cast<std::uint32_t>(late_us));
+  std::int64_t missed = 0;
+  if (late >= period_ns) {
+    missed = late / period_ns;
+    st.overruns += static_cast<std::uint64_t>(missed);
+    events.try_push({Event::Kind::kOverrun, r.state(), st.fault, st.frame, st.heartbeat});
+  }
+
+  if (estop.exchange(false, std::memory_order_acq_rel)) r.fault(Fault::kEmergencyStop);
+  if (snaps.update()) r.use(snaps.read());
+  Command c;
+  for (std::size_t k = 0; k < kCommandsPerPeriod && commands.try_pop(c); ++k) {
+    if (!r.command(c)) ++st.commands_refused;
+    ++st.commands_done;
+  }
+
+  // Samples the output lacked: the time since the last write minus what it left queued,
+  // judged when the driver is found dry and when it says so (kUnderrun).
+  auto account_lost = [&](std::int64_t t) {
+    if (written_at == 0) return;
+    const double lost = std::floor(static_cast<double>(t - written_at) * 1e-9 * fs -
+                                   static_cast<double>(queued_after));
+    if (lost >= 1.0) r.output_lost(static_cast<std::uint64_t>(lost), fault_samples);
+    written_at = t;
+    queued_after = 0;
+  };
+  const std::uint32_t queued = driver.queued_samples();
+  if (queued == 0) account_lost(now);
+  std::size_t want = lead > queued ? lead - queued : 0;
+  if (fifo > 0) want = std::min<std::size_t>(want, fifo > queued ? fifo - queued : 0);
+  OutputBlock block;
+  const std::size_t n = r.render(want, &block);
+  const std::int64_t t0 = clock_now();
+  const DriverCode code = n > 0 ? driver.write(block) : DriverCode::kOk;
+  const std::int64_t t1 = clock_now();
+  const auto d = static_cast<std::uint32_t>(std::min<std::int64_t>(t1 - t0, 0xFFFFFFFF));
+  st.stage_last.driver_ns = d;
+  st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
+  if (code == DriverCode::kUnderrun) account_lost(t1);
+  r.driver_result(code, setup.lead_periods);
+  if (n > 0) {
+    written_at = t1;
+    queued_after = driver.queued_samples();
+  }
+  st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
+  st.state = r.state();
+  ++st.heartbeat;
+  status.store(st);
+  for (const Event& e : r.events())
+    events.try_push(e);  // a full ring drops the event: the RT thread never waits
+  r.clear_events();
+  is_ready.store(true, std::memory_order_release);
+  return missed;
 }
 
 State Engine::Impl::effective_state(const Status& s) const {
@@ -289,6 +317,43 @@ Result<RtReport> Engine::start() {
   return m.report;
 }
 
+Result<RtReport> Engine::start_offline(std::int64_t clock_ns) {
+  Impl& m = *impl_;
+  if (m.running) return m.report;
+  const DriverCode c = m.driver.activate();
+  if (c != DriverCode::kOk) {
+    return ParamError{"driver", driver_code_text(c), "a driver that activates",
+                      m.driver.last_error()};
+  }
+  m.report = RtReport{};
+  m.report.sched_reason = "offline: no RT thread (Engine::start_offline)";
+  m.report.memory_reason = m.report.sched_reason;
+  m.offline = true;
+  m.offline_ns = m.offline_deadline = clock_ns;
+  m.begin_periods(false);
+  m.running = true;
+  return m.report;
+}
+
+void Engine::step(std::size_t periods) {
+  Impl& m = *impl_;
+  if (!m.running || !m.offline) return;
+  for (std::size_t k = 0; k < periods; ++k) {
+    m.offline_deadline += m.period_ns;
+    m.offline_ns = std::max(m.offline_ns, m.offline_deadline);
+    m.offline_deadline += m.period(m.offline_ns, m.offline_deadline) * m.period_ns;
+  }
+}
+
+void Engine::stall(double seconds) {
+  Impl& m = *impl_;
+  if (m.offline) m.offline_ns += std::llround(seconds * 1e9);
+}
+
+std::int64_t Engine::clock_ns() const {
+  return impl_->clock_now();
+}
+
 void Engine::shutdown(double timeout_s) {
   Impl& m = *impl_;
   if (!m.running) return;
@@ -296,16 +361,23 @@ void Engine::shutdown(double timeout_s) {
     std::lock_guard lock(m.command_mu);
     m.send({Command::Kind::kStop, {}}, State::kParking);
   }
-  const std::int64_t end = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
-  while (mono_ns() < end) {
+  auto parked = [&m] {
     const Status s = m.status.load();
-    if (s.commands_done >= m.commands_sent && s.parked &&
-        (s.state == State::kIdle || s.state == State::kFault))
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return s.commands_done >= m.commands_sent && s.parked &&
+           (s.state == State::kIdle || s.state == State::kFault);
+  };
+  if (m.offline) {  // the same ramp, run here on the simulated clock
+    const auto periods = static_cast<std::size_t>(std::ceil(timeout_s / m.setup.period_s));
+    for (std::size_t k = 0; k < periods && !parked(); ++k)
+      step(1);
+  } else {
+    const std::int64_t end = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+    while (mono_ns() < end && !parked())
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    m.quit.store(true, std::memory_order_release);
+    pthread_join(m.thread, nullptr);
   }
-  m.quit.store(true, std::memory_order_release);
-  pthread_join(m.thread, nullptr);
+  m.offline = false;
   m.running = false;
   m.is_ready.store(false);
   m.driver.deactivate();
@@ -475,6 +547,7 @@ Status Engine::status() const {
 bool Engine::alive() const {
   const Impl& m = *impl_;
   if (!m.running) return false;
+  if (m.offline) return true;  // the caller runs the periods: nothing can stall them
   const std::uint64_t hb = m.status.load().heartbeat;
   const std::int64_t now = mono_ns();
   std::lock_guard lock(m.alive_mu);

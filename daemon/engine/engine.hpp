@@ -55,8 +55,23 @@ class Engine {
   /// SCHED_FIFO and mlockall. Fails only when the driver or thread cannot start.
   Result<RtReport> start();
   /// Ramps every output to park within the slew limit, stops the thread and deactivates the
-  /// driver; returns when done or after timeout_s.
+  /// driver; returns when done or after timeout_s (offline: timeout_s of simulated periods).
   void shutdown(double timeout_s = 5.0);
+
+  /// Offline mode, for tests and offline rendering: activates the driver but starts no thread;
+  /// the caller's thread runs the RT periods with step() on a simulated clock that starts at
+  /// clock_ns and advances one period per period run. The RT thread's period function is the
+  /// same one; every other method behaves as with start(). A driver that emulates its FIFO
+  /// from time must read clock_ns() (the software drivers read CLOCK_MONOTONIC, so offline
+  /// they would look dry or full: use a driver on the simulated clock).
+  Result<RtReport> start_offline(std::int64_t clock_ns = 1'000'000'000);
+  /// Offline only: runs `periods` RT periods, each at its deadline (or later after stall()).
+  void step(std::size_t periods = 1);
+  /// Offline only: advances the simulated clock by `seconds` without running a period, as if
+  /// the RT thread had been starved that long (the next step() counts the overruns).
+  void stall(double seconds);
+  /// The engine's clock in ns: CLOCK_MONOTONIC, or the simulated one offline.
+  std::int64_t clock_ns() const;
 
   /// Validates settings and publishes them as the next snapshot. Refused (changing nothing):
   /// invalid fields; a frame whose compensated drive leaves the voltage limits (saying by how

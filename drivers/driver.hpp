@@ -73,7 +73,15 @@ class Driver {
   /// Reads the driver's own options (the config's "driver.options" object) at the given
   /// sample rate; the error names the field by its JSON path under "driver.options".
   virtual Result<DriverInfo> configure(const nlohmann::json& options, double sample_rate_hz) = 0;
-  /// Opens the device, drives every channel to its park value and starts accepting write().
+  /// Before activate(): the outputs are at `volts` (X, Y, Z), not at park — the previous run's
+  /// last outputs from the engine's output page. The engine starts from them and ramps to park,
+  /// so the driver must not jump them to park in activate(): a real DAC keeps outputting what
+  /// it holds; the sim starts its piezo there. The default does nothing (the null and file
+  /// drivers have no physical output). Non-RT. (A driver that can read back its outputs
+  /// reports them to the engine instead: see drivers/README.md.)
+  virtual void assume_outputs(const std::array<double, kChannels>& volts) { (void)volts; }
+  /// Opens the device, drives every channel to its park value (or holds the assumed outputs)
+  /// and starts accepting write().
   virtual DriverCode activate() = 0;
   /// Outputs one block (RT thread, non-blocking).
   virtual DriverCode write(const OutputBlock& block) noexcept = 0;

@@ -92,8 +92,9 @@ DriverCode SimDriver::open(std::string* error) {
     if (!sink) return DriverCode::kDeviceError;
     queue_->start(std::move(sink));
   }
-  x_->reset(0);
-  y_->reset(0);
+  x_->reset_at(assumed_[0]);
+  y_->reset_at(assumed_[1]);
+  assumed_ = {};
   position_.store({x_->true_displacement(), y_->true_displacement()});
   return DriverCode::kOk;
 }
@@ -120,6 +121,10 @@ DriverCode SimDriver::close(std::string* error) {
 
 std::string SimDriver::device_error() const {
   return queue_ ? queue_->last_error() : std::string();
+}
+
+void SimDriver::assume_outputs(const std::array<double, kChannels>& volts) {
+  assumed_ = volts;
 }
 
 bool SimDriver::true_position(double* x_nm, double* y_nm) const noexcept {

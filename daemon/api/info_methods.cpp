@@ -32,6 +32,33 @@ json latency_json(const engine::Status& s) {
       {"bin_edges_us", edges}, {"counts", s.wake_latency_hist}, {"max_us", s.wake_latency_max_us}};
 }
 
+// What the output page held before this process (docs/api.md, status.get "last_run"): null
+// when there was none, the refusal of a corrupt or foreign page, or its last record.
+json last_run_json(const engine::Engine& e) {
+  const engine::OutputPage& page = e.output_page();
+  if (!page.had_previous()) return nullptr;
+  if (!page.previous()) return {{"valid", false}, {"error", page.previous().error().message}};
+  const engine::PageRecord& r = page.previous().value();
+  const auto& resumed = e.initial_outputs();
+  return {{"valid", true},
+          {"clean", r.clean},
+          {"pid", r.pid},
+          {"at_unix_s", static_cast<double>(r.unix_ns) * 1e-9},
+          {"same_boot", r.boot == engine::this_boot_id()},
+          {"heartbeat", r.heartbeat},
+          {"state", engine::state_name(r.state)},
+          {"fault", engine::fault_text(r.fault)},
+          {"outputs",
+           {{"x_V", r.volts[0]},
+            {"y_V", r.volts[1]},
+            {"z_V", r.volts[2]},
+            {"amplifier_enable", r.amplifier_enable},
+            {"parked", r.parked}}},
+          {"resumed_from",
+           resumed ? json{{"x_V", (*resumed)[0]}, {"y_V", (*resumed)[1]}, {"z_V", (*resumed)[2]}}
+                   : json(nullptr)}};
+}
+
 json info_json(const Context& ctx) {
   const DriverInfo& d = ctx.engine.driver_info();
   json channels = json::array();
@@ -114,6 +141,7 @@ json status_json(const Context& ctx) {
        {{"enabled", s.hce_enabled}, {"blend", s.hce_blend}, {"memory_valid", s.memory_valid}}},
       {"clamped_samples", s.clamped_samples},
       {"slew_limited_samples", s.slew_limited_samples},
+      {"last_run", last_run_json(ctx.engine)},
   };
 }
 

@@ -114,6 +114,8 @@ struct Engine::Impl {
   rt::SpscRing<Event> events{kEventRing};
   rt::Seqlock<Status> status;
   std::unique_ptr<Renderer> renderer;
+  OutputPage page;  // the persisted outputs (unmapped when none)
+  std::optional<std::array<double, 3>> initial_outputs;
 
   std::size_t lead = 0, fifo = 0;
   pthread_t thread{};
@@ -200,6 +202,7 @@ void Engine::Impl::loop() {
     st.state = r.state();
     ++st.heartbeat;
     status.store(st);
+    page.store(st);
     for (const Event& e : r.events())
       events.try_push(e);  // a full ring drops the event: the RT thread never waits
     r.clear_events();
@@ -251,7 +254,44 @@ Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& d
   if (m.fifo > 0) m.lead = std::min(m.lead, m.fifo);
   m.renderer = std::make_unique<Renderer>(setup, m.snaps.read(), m.lead);
   m.status.store(m.renderer->status());
+  if (!setup.output_page_path.empty()) m.page = OutputPage::open(setup.output_page_path);
   return e;
+}
+
+Result<std::vector<std::string>> Engine::set_initial_outputs(const std::array<double, 3>& volts,
+                                                             bool amplifier_enable) {
+  Impl& m = *impl_;
+  if (m.running) return ParamError{"engine", "running", "an engine not yet started", {}};
+  static constexpr const char* kNames[3] = {"x", "y", "z"};
+  std::array<double, 3> v = volts;
+  std::vector<std::string> notes;
+  for (int c = 0; c < 3; ++c) {
+    if (!std::isfinite(v[c]))
+      return bad(std::string("initial_outputs.") + kNames[c], v[c], "a finite voltage");
+  }
+  for (int c = 0; c < 3; ++c) {
+    const ChannelLimits& l = m.hard.channel[c];
+    const double clamped = std::clamp(v[c], l.min_V, l.max_V);
+    if (clamped != v[c]) {
+      notes.push_back(std::string(kNames[c]) + " output " + check::num(v[c]) +
+                      " V is beyond the hard limits [" + check::num(l.min_V) + ", " +
+                      check::num(l.max_V) + "] V: starting from " + check::num(clamped) + " V");
+    }
+    v[c] = clamped;
+  }
+  m.renderer->start_from(v, amplifier_enable);
+  m.status.store(m.renderer->status());
+  m.driver.assume_outputs(v);
+  m.initial_outputs = v;
+  return notes;
+}
+
+const std::optional<std::array<double, 3>>& Engine::initial_outputs() const {
+  return impl_->initial_outputs;
+}
+
+const OutputPage& Engine::output_page() const {
+  return impl_->page;
 }
 
 Result<RtReport> Engine::start() {
@@ -270,6 +310,7 @@ Result<RtReport> Engine::start() {
     m.report.memory_reason = "not requested (engine.lock_memory = false)";
   }
   m.quit.store(false);
+  m.page.begin(m.status.load());  // mapped at make(), locked by mlockall(MCL_CURRENT)
   const RtThreadResult t = start_rt_thread(
       {m.setup.stack_bytes, m.setup.rt_priority, m.setup.cpu},
       [](void* self) -> void* {
@@ -309,6 +350,7 @@ void Engine::shutdown(double timeout_s) {
   m.running = false;
   m.is_ready.store(false);
   m.driver.deactivate();
+  m.page.close_clean(m.status.load());
   if (m.locked) unlock_memory();
   m.locked = false;
 }

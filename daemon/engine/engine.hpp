@@ -2,11 +2,15 @@
 // driver.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "drivers/driver.hpp"
+#include "engine/output_page.hpp"
 #include "engine/pipeline.hpp"
 #include "engine/settings.hpp"
 #include "engine/status.hpp"
@@ -50,6 +54,20 @@ class Engine {
   static Result<std::unique_ptr<Engine>> make(const EngineSetup& setup, Driver& driver,
                                               const DriverInfo& info, const Settings& initial);
   ~Engine();  ///< stops the RT thread (after park) if running
+
+  /// The hook for outputs that are not at park when the engine starts: the previous run's last
+  /// outputs from its output page, and later a hardware driver's read-back of its DAC (a driver
+  /// that can read back its outputs overrides the page). Before start() only. The engine starts
+  /// from these outputs and ramps them to park at the slew limit — never a jump; the driver is
+  /// told them (Driver::assume_outputs). Values beyond the hard limits are clamped, and each
+  /// clamp is named in the returned notes; NaN or infinite values are refused (nothing changes).
+  Result<std::vector<std::string>> set_initial_outputs(const std::array<double, 3>& volts,
+                                                       bool amplifier_enable);
+  /// The outputs set_initial_outputs() took (after clamping); none when the engine started at park.
+  const std::optional<std::array<double, 3>>& initial_outputs() const;
+  /// The output page (setup.output_page_path): what it held before, and why it cannot be
+  /// written (error()) when it cannot; !mapped() and no error when none was asked for.
+  const OutputPage& output_page() const;
 
   /// Probes and starts the RT thread: activates the driver, prefaults the stack, asks for
   /// SCHED_FIFO and mlockall. Fails only when the driver or thread cannot start.

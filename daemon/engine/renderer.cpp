@@ -64,6 +64,19 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
   status_.output_V = out_;
 }
 
+void Renderer::start_from(const std::array<double, 3>& volts, bool amplifier_enable) {
+  bool parked = true;
+  for (int c = 0; c < 3; ++c) {
+    out_[c] = volts[c];
+    parked = parked && out_[c] == snap_->settings.limits.channel[c].park_V;
+  }
+  status_.output_V = out_;
+  status_.parked = parked;
+  if (parked) return;
+  if (amplifier_enable) set_state(State::kParking);
+  status_.amplifier_enable = amplifier_enable;
+}
+
 void Renderer::use(const Snapshot& s) {
   snap_ = &s;
   status_.settings_version = s.version;

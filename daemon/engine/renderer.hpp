@@ -34,6 +34,11 @@ class Renderer {
   /// Buffers for blocks of up to `capacity` samples; `initial` stays in use until use().
   Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_t capacity);
 
+  /// Before the first render(): the outputs are at `volts` (already within the hard limits), not
+  /// at park — the previous run's last outputs, or a driver's read-back. The renderer ramps
+  /// them to park at the slew limit, never jumps: kParking with the amplifier kept on when it
+  /// was on, else idle with it off. Outputs at park change nothing.
+  void start_from(const std::array<double, 3>& volts, bool amplifier_enable);
   /// The snapshot to render from from now on; it must stay valid until the next use().
   void use(const Snapshot& s);
   /// Carries out a command; false when the state refuses it (nothing changes).

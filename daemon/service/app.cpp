@@ -22,6 +22,7 @@
 #include "engine/engine.hpp"
 #include "rpc/server.hpp"
 #include "service/args.hpp"
+#include "service/last_run.hpp"
 #include "service/logging.hpp"
 #include "service/monitor.hpp"
 #include "service/notify.hpp"
@@ -240,6 +241,9 @@ int run(int argc, char** argv) {
   for (const auto& w : warnings)
     spdlog::warn("tunables: {}", w);
 
+  // The RT thread persists its outputs here; the previous run's record is read at make().
+  if (!args.check_config)
+    cfg.setup.output_page_path = cfg.state_dir + "/" + engine::kOutputPageFile;
   auto made = engine::Engine::make(cfg.setup, *driver, info.value(), initial, cfg.hard_limits);
   if (!made && persistence.tunables().size() > 0) {
     // The persisted tunables no longer fit this config: start from its defaults instead.
@@ -255,6 +259,7 @@ int run(int argc, char** argv) {
   }
 
   std::unique_ptr<engine::Engine> engine = std::move(made.value());
+  resume_from_last_run(*engine);  // an unclean stop is logged; its outputs ramp to park
   Daemon daemon(args, cfg, *engine, persistence);
   return daemon.run();
 }

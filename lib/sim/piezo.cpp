@@ -102,6 +102,16 @@ void SimPiezo::reset(int at) {
   true_ = mech_.position();
 }
 
+void SimPiezo::reset_at(double volts) {
+  reset(0);
+  if (volts == 0.0) return;
+  const double h = preisach_.step(volts) + play_.step(volts) + relays_.step(volts);
+  hysteretic_ = h;
+  creep_.reset(h);
+  mech_.reset(creep_.static_gain() * h);
+  true_ = mech_.position();
+}
+
 double SimPiezo::step(double volts) {
   const double h = preisach_.step(volts) + play_.step(volts) + relays_.step(volts);
   hysteretic_ = h;

@@ -59,6 +59,10 @@ class SimPiezo {
   /// creep().static_gain() (≈ 1.08) times the hysteretic one, and leaving the rest starts a
   /// logarithmic recovery; at = 0 rests at ≈ 0 nm, so it starts without one.
   void reset(int at = -1);
+  /// At rest at `volts`: demagnetized at 0 V (reset(0)), then driven to `volts` and settled
+  /// there (creep and mechanics at rest); drift and the noise restart at sample 0. reset_at(0)
+  /// is reset(0). For a restart whose outputs were left at `volts`.
+  void reset_at(double volts);
 
   /// One sample of drive (volts, held for the sample period); returns the true displacement.
   double step(double volts);

@@ -11,8 +11,9 @@ add_library(spmscan_model STATIC
 target_include_directories(spmscan_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(spmscan_model PUBLIC cxx_std_20)
 
-# spmscan_schema: the loop parameter object as JSON (parsing, printing; no I/O).
-add_library(spmscan_schema STATIC schema/family_json.cpp schema/loop_json.cpp)
+# spmscan_schema: the loop parameter object as JSON (parsing, printing; no I/O), and the one safe
+# parse of every JSON text (json_guard).
+add_library(spmscan_schema STATIC schema/family_json.cpp schema/json_guard.cpp schema/loop_json.cpp)
 target_link_libraries(spmscan_schema PUBLIC spmscan_family spmscan_model
                       nlohmann_json::nlohmann_json)
 

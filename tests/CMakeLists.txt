@@ -21,6 +21,7 @@ spmscan_test_suite(hce spmscan_hce)
 spmscan_test_suite(sim spmscan_sim)
 spmscan_test_suite(fit spmscan_fit spmscan_sim)
 spmscan_test_suite(scan spmscan_scan)
+spmscan_test_suite(schema spmscan_schema)
 
 file(GLOB SPMSCAN_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(SPMSCAN_CLI_TESTS)

@@ -1,5 +1,6 @@
 // bench_daemon.cpp: the client side of bench/daemon_bench.sh — API round trips under concurrent
-// clients, and the engine's wake-up latency histogram beside cyclictest's, as JSON figures.
+// clients, the engine's wake-up latency histogram beside cyclictest's, and emergency-stop latency
+// beside a heavy request, as JSON figures.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/status.hpp"
+#include "estop_latency.hpp"
 #include "tests/e2e/rpc_client.hpp"
 
 namespace {
@@ -23,11 +25,13 @@ using spmscan::e2e::RpcClient;
 using Clock = std::chrono::steady_clock;
 
 int usage() {
-  std::cerr << "usage: bench_daemon call SOCKET METHOD [PARAMS_JSON]\n"
-               "       bench_daemon rtt SOCKET CLIENTS SECONDS\n"
-               "       bench_daemon latency STATUS_JSON LABEL CYCLICTEST_OUTPUT\n"
-               "       bench_daemon underruns SOCKET LABEL\n"
-               "       bench_daemon config BASE_JSON PATCH_JSON   (RFC 7386 merge patch)\n";
+  std::cerr
+      << "usage: bench_daemon call SOCKET METHOD [PARAMS_JSON]\n"
+         "       bench_daemon rtt SOCKET CLIENTS SECONDS\n"
+         "       bench_daemon latency STATUS_JSON LABEL CYCLICTEST_OUTPUT\n"
+         "       bench_daemon underruns SOCKET LABEL\n"
+         "       bench_daemon estop SOCKET REPEATS   (scanning daemon, max_line_bytes ≥ 8 MB)\n"
+         "       bench_daemon config BASE_JSON PATCH_JSON   (RFC 7386 merge patch)\n";
   return 2;
 }
 
@@ -217,6 +221,9 @@ int main(int argc, char** argv) {
     if (a.size() == 4 && a[0] == "rtt") return rtt(a[1], std::stoi(a[2]), std::stod(a[3]));
     if (a.size() == 4 && a[0] == "latency") return latency(a[1], a[2], a[3]);
     if (a.size() == 3 && a[0] == "underruns") return underruns(a[1], a[2]);
+    if (a.size() == 3 && a[0] == "estop") {
+      return spmscan::bench::estop_latency(a[1], std::stoi(a[2]), figure);
+    }
     if (a.size() == 3 && a[0] == "config") {
       std::ifstream in(a[1]);
       json base = json::parse(in);

@@ -9,14 +9,17 @@ namespace spmscan::api {
 
 using nlohmann::json;
 
-void add(rpc::Server& server, Context& ctx, const std::string& name, Method m) {
-  server.add_method(name, [&ctx, m = std::move(m)](const json& params, rpc::CallContext&) {
-    try {
-      return m(params, ctx);
-    } catch (const config::FieldError& e) {
-      throw rpc::to_rpc_error(e.error, rpc::code::kInvalidParams);
-    }
-  });
+void add(rpc::Server& server, Context& ctx, const std::string& name, Method m, rpc::MethodClass c) {
+  server.add_method(
+      name,
+      [&ctx, m = std::move(m)](const json& params, rpc::CallContext&) {
+        try {
+          return m(params, ctx);
+        } catch (const config::FieldError& e) {
+          throw rpc::to_rpc_error(e.error, rpc::code::kInvalidParams);
+        }
+      },
+      c);
 }
 
 void refused(const ParamError& e) {

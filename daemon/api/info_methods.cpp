@@ -118,14 +118,19 @@ json status_json(const Context& ctx) {
 }
 
 void register_info(rpc::Server& server, Context& ctx) {
+  // server.info reads the config, which a reload (on the worker) replaces: a work method.
   add(server, ctx, "server.info", [](const json& params, Context& c) {
     params_of(params).finish();
     return info_json(c);
   });
-  add(server, ctx, "status.get", [](const json& params, Context& c) {
-    params_of(params).finish();
-    return status_json(c);
-  });
+  // status.get reads the engine's seqlocked status only: the control path.
+  add(
+      server, ctx, "status.get",
+      [](const json& params, Context& c) {
+        params_of(params).finish();
+        return status_json(c);
+      },
+      rpc::MethodClass::kControl);
   server.set_status_source([&ctx] { return status_json(ctx); });
 }
 

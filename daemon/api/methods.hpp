@@ -15,8 +15,9 @@
 
 namespace spmscan::api {
 
-/// What the methods act on. The caller (main) owns every member; the methods run on the API
-/// thread only, so none of this needs a lock.
+/// What the methods act on. The caller (main) owns every member. Work methods (and the SIGHUP
+/// reload) run on the request worker only, one at a time, so config and persistence need no
+/// lock; control methods (API thread) touch only the engine's thread-safe control calls.
 struct Context {
   engine::Engine& engine;        ///< the running engine
   config::DaemonConfig& config;  ///< the validated config (hard limits, profiles, defaults)

@@ -14,13 +14,17 @@ constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // A state command of the engine: no params, true when accepted.
 void add_command(rpc::Server& server, Context& ctx, const std::string& name,
-                 Result<bool> (engine::Engine::*command)()) {
-  add(server, ctx, name, [command](const json& params, Context& c) {
-    params_of(params).finish();
-    auto r = (c.engine.*command)();
-    if (!r) refused(r.error());
-    return json(true);
-  });
+                 Result<bool> (engine::Engine::*command)(),
+                 rpc::MethodClass method_class = rpc::MethodClass::kWork) {
+  add(
+      server, ctx, name,
+      [command](const json& params, Context& c) {
+        params_of(params).finish();
+        auto r = (c.engine.*command)();
+        if (!r) refused(r.error());
+        return json(true);
+      },
+      method_class);
 }
 
 json frame_set(const json& params, Context& c) {
@@ -74,7 +78,8 @@ json move_to(const json& params, Context& c) {
 
 void register_scan(rpc::Server& server, Context& ctx) {
   add_command(server, ctx, "scan.start", &engine::Engine::scan_start);
-  add_command(server, ctx, "scan.stop", &engine::Engine::scan_stop);
+  // scan.stop is the control path: it runs at once, even ahead of queued work.
+  add_command(server, ctx, "scan.stop", &engine::Engine::scan_stop, rpc::MethodClass::kControl);
   add_command(server, ctx, "scan.pause", &engine::Engine::scan_pause);
   add_command(server, ctx, "scan.resume", &engine::Engine::scan_resume);
   add(server, ctx, "scan.frame.get", [](const json& params, Context& c) {

@@ -74,20 +74,27 @@ void register_state(rpc::Server& server, Context& ctx) {
   });
   add(server, ctx, "limits.set", limits_set);
   add(server, ctx, "state.reset", state_reset);
-  add(server, ctx, "fault.reset", [](const json& params, Context& c) {
-    params_of(params).finish();
-    auto r = c.engine.fault_reset();
-    if (!r) {
-      // No fault latched is a state conflict like any other, not kFault.
-      throw rpc::to_rpc_error(r.error(), rpc::code::kBusy);
-    }
-    return json(true);
-  });
-  add(server, ctx, "emergency_stop", [](const json& params, Context& c) {
-    params_of(params).finish();
-    c.engine.emergency_stop();
-    return json(true);
-  });
+  // The control path: at once on the API thread, never behind a setter or a fit.
+  add(
+      server, ctx, "fault.reset",
+      [](const json& params, Context& c) {
+        params_of(params).finish();
+        auto r = c.engine.fault_reset();
+        if (!r) {
+          // No fault latched is a state conflict like any other, not kFault.
+          throw rpc::to_rpc_error(r.error(), rpc::code::kBusy);
+        }
+        return json(true);
+      },
+      rpc::MethodClass::kControl);
+  add(
+      server, ctx, "emergency_stop",
+      [](const json& params, Context& c) {
+        params_of(params).finish();
+        c.engine.emergency_stop();
+        return json(true);
+      },
+      rpc::MethodClass::kControl);
 }
 
 }  // namespace spmscan::api

@@ -64,7 +64,7 @@ const char* embedded_default() {
     "max_batch": 64,
     "max_line_bytes": 1048576,
     "send_queue_messages": 256,
-    "max_clients": 64,
+    "max_clients": 128,
     "max_status_rate_hz": 50
   },
   "log_level": "info"

@@ -104,6 +104,8 @@ struct Engine::Impl {
   Settings settings;
   std::uint64_t version = 1, drift_generation = 0, loops_generation = 0;
   std::mutex api_mu;  // serializes apply() callers (non-RT threads only)
+  // Guards `settings` for readers beside apply(): held for a copy, never during the check.
+  mutable std::mutex settings_mu;
 
   rt::TripleBuffer<Snapshot> snaps;
   rt::SpscRing<Command> commands{kCommandRing};
@@ -346,7 +348,10 @@ Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_
   out.drift_generation = drift_generation;
   out.loops_generation = loops_generation;
   snaps.publish();
-  settings = snap->settings;
+  {
+    std::lock_guard sl(settings_mu);
+    settings = snap->settings;
+  }
   hard = hard_limits;
   return version;
 }
@@ -360,7 +365,8 @@ Result<std::uint64_t> Engine::apply(const Settings& s, const Limits& hard) {
   return impl_->apply(s, hard);
 }
 
-const Settings& Engine::settings() const {
+Settings Engine::settings() const {
+  std::lock_guard lock(impl_->settings_mu);
   return impl_->settings;
 }
 
@@ -425,7 +431,7 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
     return state_error(st, "idle or paused",
                        "move.to is refused while scanning or moving: pause or stop first");
   }
-  const Settings& s = m.settings;
+  const Settings s = settings();
   auto win = Window::make(s.window);
   PointMoveConfig pc{{r.x_nm, r.y_nm}, {r.x_nm, r.y_nm}, r.speed_nm_s,          r.approach_rad,
                      r.approach_nm,    r.settle_s,       m.setup.sample_rate_hz};

@@ -66,8 +66,9 @@ class Engine {
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard);
   /// The hard limits in force.
   const Limits& hard_limits() const;
-  /// The settings last accepted by apply().
-  const Settings& settings() const;
+  /// A copy of the settings last accepted by apply(); safe from any non-RT thread while another
+  /// one applies (a copy, under a lock held only for the copy, never during apply's check).
+  Settings settings() const;
   /// The drive range a settings' frame needs (the check apply() makes).
   RangeCheck check_range(const Settings& s) const;
 

@@ -55,37 +55,50 @@ std::string to_line(const json& message) {
   return message.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-void Dispatcher::add(const std::string& name, Handler h) {
-  if (!methods_.emplace(name, std::move(h)).second) {
+void Dispatcher::add(const std::string& name, Handler h, MethodClass c) {
+  if (!methods_.emplace(name, Method{std::move(h), c}).second) {
     throw std::invalid_argument("rpc method registered twice: " + name);
   }
 }
 
-json Dispatcher::handle(const std::string& line, CallContext& ctx) const {
+Plan Dispatcher::plan(const std::string& line) const {
+  Plan plan;
   json request;
   try {
     request = json::parse(line);
   } catch (const json::parse_error& e) {
-    return error_reply(code::kParseError, std::string("parse error: ") + e.what(), nullptr);
+    plan.replies.push_back(
+        error_reply(code::kParseError, std::string("parse error: ") + e.what(), nullptr));
+    return plan;
   }
-  if (!request.is_array()) return handle_one(request, ctx);
+  if (!request.is_array()) {
+    plan_one(request, plan);
+    return plan;
+  }
 
   if (request.empty()) {
-    return error_reply(code::kInvalidRequest, "batch must not be empty", nullptr);
+    plan.replies.push_back(error_reply(code::kInvalidRequest, "batch must not be empty", nullptr));
+    return plan;
   }
   if (request.size() > max_batch_) {
-    return error_reply(
+    plan.replies.push_back(error_reply(
         code::kBatchTooLarge,
         "batch of " + std::to_string(request.size()) +
             " requests is invalid: allowed at most max_batch = " + std::to_string(max_batch_),
-        nullptr, json{{"size", request.size()}, {"max_batch", max_batch_}});
+        nullptr, json{{"size", request.size()}, {"max_batch", max_batch_}}));
+    return plan;
   }
-  json replies = json::array();
-  for (const json& r : request) {
-    json reply = handle_one(r, ctx);
-    if (!reply.is_null()) replies.push_back(std::move(reply));
-  }
-  return replies.empty() ? json(nullptr) : replies;
+  plan.batch = true;
+  for (json& r : request)
+    plan_one(r, plan);
+  return plan;
+}
+
+json Dispatcher::handle(const std::string& line, CallContext& ctx) const {
+  Plan p = plan(line);
+  for (const Call& c : p.calls)
+    p.replies[c.slot] = run_call(c, ctx);
+  return plan_reply(p);
 }
 
 std::string Dispatcher::handle_line(const std::string& line, CallContext& ctx) const {
@@ -93,31 +106,53 @@ std::string Dispatcher::handle_line(const std::string& line, CallContext& ctx) c
   return reply.is_null() ? std::string() : to_line(reply);
 }
 
-json Dispatcher::handle_one(const json& r, CallContext& ctx) const {
-  if (auto why = invalid_reason(r)) return error_reply(code::kInvalidRequest, *why, reply_id(r));
-
+void Dispatcher::plan_one(json& r, Plan& plan) const {
+  const std::size_t slot = plan.replies.size();
+  plan.replies.emplace_back(nullptr);
+  if (auto why = invalid_reason(r)) {
+    plan.replies[slot] = error_reply(code::kInvalidRequest, *why, reply_id(r));
+    return;
+  }
   // A notification is not answered, not even with an error (JSON-RPC 2.0, section 4.1).
   const bool notification = !r.contains("id");
   const json id = notification ? json(nullptr) : r["id"];
   const std::string& name = r["method"].get_ref<const std::string&>();
   const auto method = methods_.find(name);
   if (method == methods_.end()) {
-    if (notification) return nullptr;
-    return error_reply(code::kMethodNotFound, "/method \"" + name + "\" is not a method", id,
-                       json{{"method", name}});
+    if (!notification) {
+      plan.replies[slot] =
+          error_reply(code::kMethodNotFound, "/method \"" + name + "\" is not a method", id,
+                      json{{"method", name}});
+    }
+    return;
   }
-  const json params = r.contains("params") ? r["params"] : json(nullptr);
+  // The params move into the call (a fit's arrays can be megabytes).
+  plan.calls.push_back(Call{&method->second.handler, method->second.method_class, name,
+                            r.contains("params") ? std::move(r["params"]) : json(nullptr), id,
+                            notification, slot});
+}
+
+json run_call(const Call& c, CallContext& ctx) {
   try {
-    json result = method->second(params, ctx);
-    if (notification) return nullptr;
-    return json{{"jsonrpc", "2.0"}, {"result", std::move(result)}, {"id", id}};
+    json result = (*c.handler)(c.params, ctx);
+    if (c.notification) return nullptr;
+    return json{{"jsonrpc", "2.0"}, {"result", std::move(result)}, {"id", c.id}};
   } catch (const RpcError& e) {
-    return notification ? json(nullptr) : error_reply(e.code, e.message, id, e.data);
+    return c.notification ? json(nullptr) : error_reply(e.code, e.message, c.id, e.data);
   } catch (const std::exception& e) {
-    return notification ? json(nullptr)
-                        : error_reply(code::kInternal, std::string("internal error: ") + e.what(),
-                                      id, json{{"method", name}});
+    return c.notification ? json(nullptr)
+                          : error_reply(code::kInternal, std::string("internal error: ") + e.what(),
+                                        c.id, json{{"method", c.method}});
   }
+}
+
+json plan_reply(const Plan& plan) {
+  if (!plan.batch) return plan.replies.empty() ? json(nullptr) : plan.replies.front();
+  json replies = json::array();
+  for (const json& r : plan.replies) {
+    if (!r.is_null()) replies.push_back(r);
+  }
+  return replies.empty() ? json(nullptr) : replies;
 }
 
 }  // namespace spmscan::rpc

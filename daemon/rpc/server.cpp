@@ -10,11 +10,14 @@
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
 
 #include "rpc/dispatch.hpp"
 #include "rpc/session.hpp"
 #include "rpc/socket_file.hpp"
+#include "rpc/worker.hpp"
 
 namespace spmscan::rpc {
 
@@ -48,7 +51,7 @@ std::string number_text(double v) {
   return s.str();
 }
 
-/// status.subscribe's rate: params absent, {} or {"rate_hz": r} with 0 < r ≤ max.
+/// status.subscribe's rate: params absent, {} or {"rate_hz": r} with kMinStatusRateHz ≤ r ≤ max.
 double subscribe_rate(const json& params, double max_rate_hz) {
   const double default_rate = std::min(10.0, max_rate_hz);
   if (params.is_null() || (params.is_array() && params.empty())) return default_rate;
@@ -63,8 +66,9 @@ double subscribe_rate(const json& params, double max_rate_hz) {
   }
   if (!params.contains("rate_hz")) return default_rate;
   const json& r = params["rate_hz"];
-  const std::string allowed = "0 < rate_hz <= max_status_rate_hz = " + number_text(max_rate_hz);
-  if (!r.is_number() || !std::isfinite(r.get<double>()) || r.get<double>() <= 0 ||
+  const std::string allowed = number_text(kMinStatusRateHz) +
+                              " <= rate_hz <= max_status_rate_hz = " + number_text(max_rate_hz);
+  if (!r.is_number() || !std::isfinite(r.get<double>()) || r.get<double>() < kMinStatusRateHz ||
       r.get<double>() > max_rate_hz) {
     throw to_rpc_error(ParamError{"/rate_hz", r.dump(), allowed, ""});
   }
@@ -79,10 +83,75 @@ struct Server::Impl : SessionHost {
         cfg(config),
         dispatcher(config.max_batch),
         unix_acceptor(io_context),
-        tcp_acceptor(io_context) {}
+        tcp_acceptor(io_context),
+        worker(std::make_unique<Worker>(config.work_queue_total)) {}
 
-  std::string dispatch(const std::string& line, CallContext& ctx) override {
-    return dispatcher.handle_line(line, ctx);
+  /// Control calls run here and now; the line's work calls go to the worker as one job, and
+  /// the reply is sent when it is done (posted back to the API thread).
+  void dispatch(const std::string& line, const CallContext& ctx, ReplySink reply) override {
+    auto plan = std::make_shared<Plan>(dispatcher.plan(line));
+    CallContext here = ctx;
+    bool work = false;
+    for (const Call& c : plan->calls) {
+      if (c.method_class == MethodClass::kControl) {
+        plan->replies[c.slot] = run_call(c, here);
+      } else {
+        work = true;
+      }
+    }
+    if (!work) {
+      reply(reply_line(*plan));
+      return;
+    }
+    std::size_t& queued = work_queued[ctx.client_id];
+    PostResult posted = PostResult::kFull;
+    if (queued < cfg.work_queue_per_client) {
+      posted = worker->post([this, plan, ctx, reply, token = std::weak_ptr<int>(alive)] {
+        CallContext there = ctx;
+        for (const Call& c : plan->calls) {
+          if (c.method_class == MethodClass::kWork) plan->replies[c.slot] = run_call(c, there);
+        }
+        asio::post(io, [this, plan, reply, token, client = ctx.client_id] {
+          if (token.expired()) return;
+          work_done(client);
+          reply(reply_line(*plan));
+        });
+      });
+    }
+    if (posted == PostResult::kQueued) {
+      ++queued;
+      return;
+    }
+    if (queued == 0) work_queued.erase(ctx.client_id);
+    refuse_work(*plan, posted);
+    reply(reply_line(*plan));
+  }
+
+  /// Answers every work call of `plan` with kQueueFull (the worker did not take it).
+  void refuse_work(Plan& plan, PostResult why) const {
+    const std::string text =
+        why == PostResult::kStopped
+            ? std::string("server busy: the request worker has stopped (the daemon is exiting)")
+            : "server busy: request queue full (at most " +
+                  std::to_string(cfg.work_queue_per_client) + " lines of work per client, " +
+                  std::to_string(cfg.work_queue_total) + " in all): retry once replies come";
+    const json data{{"work_queue_per_client", cfg.work_queue_per_client},
+                    {"work_queue_total", cfg.work_queue_total}};
+    for (const Call& c : plan.calls) {
+      if (c.method_class == MethodClass::kWork && !c.notification) {
+        plan.replies[c.slot] = error_reply(code::kQueueFull, text, c.id, data);
+      }
+    }
+  }
+
+  void work_done(std::uint64_t client) {
+    const auto it = work_queued.find(client);
+    if (it != work_queued.end() && --it->second == 0) work_queued.erase(it);
+  }
+
+  static std::string reply_line(const Plan& plan) {
+    const json r = plan_reply(plan);
+    return r.is_null() ? std::string() : to_line(r);
   }
   json status() override {
     if (!status_source) throw std::runtime_error("the server has no status source");
@@ -107,21 +176,28 @@ struct Server::Impl : SessionHost {
   }
 
   void add_builtins() {
-    dispatcher.add("status.subscribe", [this](const json& params, CallContext& ctx) {
-      const double rate = subscribe_rate(params, cfg.max_status_rate_hz);
-      if (!status_source) {
-        throw RpcError{code::kInternal, "status.subscribe: the server has no status source"};
-      }
-      session(ctx, "status.subscribe")->subscribe(rate);
-      return json{{"subscribed", true}, {"rate_hz", rate}};
-    });
-    dispatcher.add("status.unsubscribe", [this](const json& params, CallContext& ctx) {
-      if (!params.is_null() && !params.empty()) {
-        throw RpcError{code::kInvalidParams, "status.unsubscribe takes no params"};
-      }
-      const bool was = session(ctx, "status.unsubscribe")->unsubscribe();
-      return json{{"subscribed", false}, {"was_subscribed", was}};
-    });
+    // They act on the session, which lives on the API thread: control methods.
+    dispatcher.add(
+        "status.subscribe",
+        [this](const json& params, CallContext& ctx) {
+          const double rate = subscribe_rate(params, cfg.max_status_rate_hz);
+          if (!status_source) {
+            throw RpcError{code::kInternal, "status.subscribe: the server has no status source"};
+          }
+          session(ctx, "status.subscribe")->subscribe(rate);
+          return json{{"subscribed", true}, {"rate_hz", rate}};
+        },
+        MethodClass::kControl);
+    dispatcher.add(
+        "status.unsubscribe",
+        [this](const json& params, CallContext& ctx) {
+          if (!params.is_null() && !params.empty()) {
+            throw RpcError{code::kInvalidParams, "status.unsubscribe takes no params"};
+          }
+          const bool was = session(ctx, "status.unsubscribe")->unsubscribe();
+          return json{{"subscribed", false}, {"was_subscribed", was}};
+        },
+        MethodClass::kControl);
   }
 
   Result<bool> open_unix() {
@@ -208,8 +284,7 @@ struct Server::Impl : SessionHost {
 
   void admit(Session::Socket socket, const char* kind) {
     if (sessions.size() >= cfg.max_clients) {
-      boost::system::error_code ignored;
-      socket.close(ignored);
+      refuse_client(std::move(socket));
       report(0, ClientEvent::kRefused,
              std::string(kind) + ": max_clients = " + std::to_string(cfg.max_clients) + " reached");
       return;
@@ -220,6 +295,23 @@ struct Server::Impl : SessionHost {
     sessions.emplace(id, s);
     report(id, ClientEvent::kConnected, kind);
     s->start();
+  }
+
+  /// One kServerFull error line (id null), then the close: the client learns why.
+  void refuse_client(Session::Socket socket) {
+    auto peer = std::make_shared<Session::Socket>(std::move(socket));
+    auto text = std::make_shared<std::string>(
+        to_line(error_reply(code::kServerFull,
+                            "server full: max_clients = " + std::to_string(cfg.max_clients) +
+                                " clients are connected; retry later",
+                            nullptr, json{{"max_clients", cfg.max_clients}})) +
+        "\n");
+    asio::async_write(*peer, asio::buffer(*text),
+                      [peer, text](const boost::system::error_code&, std::size_t) {
+                        boost::system::error_code ignored;
+                        peer->shutdown(Session::Socket::shutdown_both, ignored);
+                        peer->close(ignored);
+                      });
   }
 
   void close_all() {
@@ -247,8 +339,11 @@ struct Server::Impl : SessionHost {
   std::map<std::uint64_t, std::shared_ptr<Session>> sessions;
   std::uint64_t next_id = 1;
   std::uint64_t dropped = 0;
+  std::map<std::uint64_t, std::size_t> work_queued;  // per client: lines on the worker
   std::shared_ptr<int> alive =
       std::make_shared<int>(0);  // accept handlers outliving us see it gone
+  // Last: stopped (joined) first, before anything its jobs use goes away.
+  std::unique_ptr<Worker> worker;
 };
 
 Server::Server(asio::io_context& io, const ServerConfig& cfg)
@@ -260,8 +355,8 @@ Server::~Server() {
   close();
 }
 
-void Server::add_method(const std::string& name, Handler h) {
-  impl_->dispatcher.add(name, std::move(h));
+void Server::add_method(const std::string& name, Handler h, MethodClass c) {
+  impl_->dispatcher.add(name, std::move(h), c);
 }
 
 void Server::set_status_source(std::function<json()> source) {
@@ -291,6 +386,14 @@ Result<bool> Server::listen() {
 
 void Server::close() {
   impl_->close_all();
+}
+
+bool Server::post_work(std::function<void()> job) {
+  return impl_->worker->post(std::move(job)) == PostResult::kQueued;
+}
+
+bool Server::stop_worker(std::chrono::milliseconds timeout) {
+  return impl_->worker->stop(timeout);
 }
 
 std::string Server::handle_line(const std::string& line, CallContext& ctx) {

@@ -1,6 +1,7 @@
 // server.hpp: JSON-RPC 2.0 over line-delimited JSON on a Unix socket (and TCP when configured).
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -26,7 +27,23 @@ inline constexpr int kBusy = -32001;           ///< not allowed in the engine's 
 inline constexpr int kFault = -32002;          ///< a fault is latched: fault.reset first
 inline constexpr int kRange = -32003;          ///< the frame's drive would leave the voltage limits
 inline constexpr int kBatchTooLarge = -32004;  ///< a batch beyond the configured cap
+inline constexpr int kServerFull = -32005;     ///< max_clients connected: sent once, then closed
+inline constexpr int kQueueFull = -32006;      ///< the request worker's queue is full: retry later
 }  // namespace code
+
+/// The lowest status.subscribe rate (a push every 100 s); the highest is max_status_rate_hz.
+inline constexpr double kMinStatusRateHz = 0.01;
+/// Default caps of the request worker's queue: lines of work waiting or running per client,
+/// and in all (ServerConfig::work_queue_per_client, work_queue_total).
+inline constexpr std::size_t kWorkQueuePerClient = 16;
+inline constexpr std::size_t kWorkQueueTotal = 256;
+
+/// Where a method runs. kControl: at once on the API thread, never behind other work — only for
+/// handlers that return in microseconds and touch nothing a work method writes unguarded
+/// (emergency_stop, scan.stop, status.get, fault.reset, status.subscribe). kWork: on the request
+/// worker thread, one at a time in arrival order (setters, fits, anything that reads settings or
+/// config or does I/O).
+enum class MethodClass : std::uint8_t { kWork, kControl };
 
 /// An error a handler throws; the server turns it into the JSON-RPC error object. `message`
 /// names the offending field by its JSON path and the allowed range.
@@ -48,7 +65,8 @@ struct CallContext {
   std::uint64_t client_id = 0;
 };
 
-/// A method: params (object, array or null) → result; throws RpcError to refuse.
+/// A method: params (object, array or null) → result; throws RpcError to refuse. Called on the
+/// API thread (kControl) or the worker thread (kWork).
 using Handler = std::function<nlohmann::json(const nlohmann::json& params, CallContext& ctx)>;
 
 /// What happened to a client connection, reported to the caller's callback for logging.
@@ -78,15 +96,22 @@ struct ServerConfig {
   std::size_t max_line_bytes = 1 << 20;   ///< longest request line; longer: parse error, dropped
   std::size_t max_batch = 64;             ///< largest batch; larger: one kBatchTooLarge error
   std::size_t send_queue_messages = 256;  ///< per client; a client whose queue overflows is dropped
-  std::size_t max_clients = 64;           ///< further connections are closed at once
-  double max_status_rate_hz = 50.0;       ///< highest status.subscribe rate
+  std::size_t max_clients = 128;     ///< further connections get one kServerFull line, then close
+  double max_status_rate_hz = 50.0;  ///< highest status.subscribe rate (≥ kMinStatusRateHz)
+  std::size_t work_queue_per_client = kWorkQueuePerClient;  ///< lines of work queued per client
+  std::size_t work_queue_total = kWorkQueueTotal;           ///< lines of work queued in all
 };
 
-/// The JSON-RPC server. Runs on the caller's io_context (one API thread); every member is called
-/// on that thread (or while it does not run). Built-in methods: status.subscribe {"rate_hz": r}
-/// (push "status.update" notifications whose params are a top-level JSON merge patch (RFC 7386)
-/// from the client's last push: the members whose value changed, nested values compared and
-/// sent whole, removed members as null; the first push after a subscribe holds all) and
+/// The JSON-RPC server. Runs on the caller's io_context (the API thread) plus one request worker
+/// thread of its own; every member is called on the API thread (or while it does not run).
+/// Control methods run inline; the work methods of a line run on the worker, in arrival order,
+/// and their reply is sent when done (replies are matched by id: a control reply may overtake
+/// the same client's earlier work replies; work replies keep their order). A batch's control
+/// elements run at once, its work elements on the worker, and one reply array is sent when all
+/// are done. A full work queue answers at once with kQueueFull. Built-in methods: status.subscribe
+/// {"rate_hz": r} (push "status.update" notifications whose params are a top-level JSON merge patch
+/// (RFC 7386) from the client's last push: the members whose value changed, nested values compared
+/// and sent whole, removed members as null; the first push after a subscribe holds all) and
 /// status.unsubscribe. A client that does not read its replies is dropped, never allowed to
 /// stall the others.
 class Server {
@@ -95,8 +120,8 @@ class Server {
   Server(boost::asio::io_context& io, const ServerConfig& cfg);
   ~Server();
 
-  /// Registers a method under its dotted name.
-  void add_method(const std::string& name, Handler h);
+  /// Registers a method under its dotted name, to run as `c` says.
+  void add_method(const std::string& name, Handler h, MethodClass c = MethodClass::kWork);
   /// The status object pushed to subscribers (called on the API thread at the push rate).
   void set_status_source(std::function<nlohmann::json()> source);
   /// Where client events go (connections, drops, refusals) for the caller to log.
@@ -104,11 +129,20 @@ class Server {
 
   /// Binds and listens (removes a stale socket file first); error text names the path.
   Result<bool> listen();
-  /// Stops accepting and closes every client; removes the socket file.
+  /// Stops accepting and closes every client; removes the socket file. Does not wait for the
+  /// worker: a job running finishes, and its reply is dropped.
   void close();
 
+  /// Runs `job` on the request worker after the work queued before it (e.g. a config reload);
+  /// false when the queue is full or the worker stopped.
+  bool post_work(std::function<void()> job);
+  /// Stops the worker: nothing queued starts any more; waits up to `timeout` for the job that
+  /// runs. True when the worker thread has ended; false when a job still runs.
+  bool stop_worker(std::chrono::milliseconds timeout);
+
   /// Handles one request line and returns the reply line without its newline ("" when no reply
-  /// is due: notifications); the same code path the sockets use, for tests.
+  /// is due: notifications); the sockets' parsing and dispatch, every call run inline on the
+  /// caller's thread (for tests).
   std::string handle_line(const std::string& line, CallContext& ctx);
 
   std::size_t clients() const;            ///< connected clients

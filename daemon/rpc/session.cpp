@@ -72,8 +72,21 @@ void Session::handle(std::string line) {
     line.pop_back();
   if (line.find_first_not_of(" \t") == std::string::npos) return;  // blank lines are framing
   CallContext ctx{id_};
-  std::string reply = host_.dispatch(line, ctx);
+  ++awaiting_;
+  host_.dispatch(line, ctx, [weak = weak_from_this()](std::string reply) {
+    if (auto self = weak.lock()) self->answer(std::move(reply));
+  });
+}
+
+void Session::answer(std::string reply) {
+  if (awaiting_ > 0) --awaiting_;
+  if (closed_) return;
   if (!reply.empty()) send(std::move(reply));
+  close_if_done();
+}
+
+void Session::close_if_done() {
+  if (finishing_ && !writing_ && awaiting_ == 0) close(finish_event_, finish_detail_);
 }
 
 void Session::send(std::string line) {
@@ -101,8 +114,8 @@ void Session::write() {
                       self->out_.pop_front();
                       if (!self->out_.empty()) {
                         self->write();
-                      } else if (self->finishing_) {
-                        self->close(self->finish_event_, self->finish_detail_);
+                      } else {
+                        self->close_if_done();
                       }
                     });
 }
@@ -112,7 +125,7 @@ void Session::finish(ClientEvent event, const std::string& detail) {
   finish_event_ = event;
   finish_detail_ = detail;
   unsubscribe();
-  if (!writing_) close(event, detail);
+  close_if_done();
 }
 
 void Session::subscribe(double rate_hz) {

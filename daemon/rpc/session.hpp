@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -17,13 +18,17 @@
 
 namespace spmscan::rpc {
 
+/// Receives the reply line to one request line ("" for none), on the API thread.
+using ReplySink = std::function<void(std::string reply)>;
+
 /// What a session needs from its server. Called on the API thread only, and never after the
 /// session was closed (so the server may go away once it has closed every session).
 class SessionHost {
  public:
   virtual ~SessionHost() = default;
-  /// The reply line to one request line ("" for none).
-  virtual std::string dispatch(const std::string& line, CallContext& ctx) = 0;
+  /// Handles one request line: calls `reply` once with the reply line, at once or later (after
+  /// the worker ran the line's work methods), or never when the server stops meanwhile.
+  virtual void dispatch(const std::string& line, const CallContext& ctx, ReplySink reply) = 0;
   /// The status object to push; may throw.
   virtual nlohmann::json status() = 0;
   /// A client event to report.
@@ -35,7 +40,9 @@ class SessionHost {
 /// One connected client. Reads newline-delimited requests (each at most max_line_bytes),
 /// answers through a send queue of at most send_queue_messages lines written asynchronously,
 /// and pushes status.update at its subscribed rate. A client whose queue overflows is closed
-/// (kDropped): it cannot stall the API thread or the other clients.
+/// (kDropped): it cannot stall the API thread or the other clients. Replies that come later
+/// (from the worker) are sent in the order they complete; a session closed meanwhile drops
+/// them, and one that finishes (end of stream) waits for them before closing.
 class Session : public std::enable_shared_from_this<Session> {
  public:
   using Socket = boost::asio::generic::stream_protocol::socket;  ///< Unix or TCP stream
@@ -48,7 +55,7 @@ class Session : public std::enable_shared_from_this<Session> {
   /// Queues one line (the newline is added); drops the client when the queue is full.
   void send(std::string line);
   /// Pushes status.update every 1/rate_hz s from now; the next push holds the whole status.
-  void subscribe(double rate_hz);
+  void subscribe(double rate_hz);  // kMinStatusRateHz ≤ rate_hz, checked by the caller
   /// Stops the pushes; false when there were none.
   bool unsubscribe();
   /// Closes the socket and reports `event` (once; later calls do nothing).
@@ -60,6 +67,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void read();
   void on_read(const boost::system::error_code& ec, std::size_t n);
   void handle(std::string line);
+  void answer(std::string reply);
+  void close_if_done();
   void write();
   void finish(ClientEvent event, const std::string& detail);
   void arm_push();
@@ -73,7 +82,8 @@ class Session : public std::enable_shared_from_this<Session> {
   std::deque<std::string> out_;
   bool writing_ = false;
   bool closed_ = false;
-  bool finishing_ = false;  // no more reads or pushes: close once the queue is written
+  bool finishing_ = false;    // no more reads or pushes: close once the queue is written
+  std::size_t awaiting_ = 0;  // request lines whose reply has not come yet
   ClientEvent finish_event_ = ClientEvent::kClosed;
   std::string finish_detail_;
 

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -34,6 +35,9 @@ namespace {
 constexpr const char* kVersion = SPMSCAN_VERSION;  // the CMake project version
 /// The longest the shutdown ramp to park may take before the engine is stopped regardless.
 constexpr double kParkTimeoutS = 5.0;
+/// After park, how long the exit waits for a request still running on the worker (a fit);
+/// beyond it the daemon exits without waiting (outputs parked, engine stopped, files atomic).
+constexpr auto kWorkerJoinTimeout = std::chrono::seconds(2);
 
 void log_rt_report(const engine::RtReport& rt) {
   if (rt.sched_fifo) {
@@ -113,12 +117,20 @@ class Daemon {
     notifier_.start();
     monitor_.start();
     io_.run();
+    // The worker touches ctx_ and the engine: it ends before they go.
+    if (!server_.stop_worker(kWorkerJoinTimeout)) {
+      spdlog::warn("exit: a request still runs on the worker after {} s; exiting without it",
+                   std::chrono::duration<double>(kWorkerJoinTimeout).count());
+      spdlog::shutdown();
+      std::_Exit(exit_code::kOk);  // no destructors: the worker still uses them
+    }
     return exit_code::kOk;
   }
 
  private:
-  /// SIGTERM/SIGINT: STOPPING=1, no more requests, ramp to park (the io_context keeps running,
-  /// so the watchdog and the event log go on), then stop the engine and leave run().
+  /// SIGTERM/SIGINT: STOPPING=1, no more requests, ramp to park at once — never behind a
+  /// request on the worker (the io_context keeps running, so the watchdog and the event log go
+  /// on) — then stop the engine and leave run(), which joins the worker.
   void stop(int signal) {
     if (stopping_) {
       spdlog::info("{}: already parking", strsignal(signal));
@@ -156,9 +168,18 @@ class Daemon {
     io_.stop();
   }
 
-  /// SIGHUP: reload the same config file and reapply it through the API layer; a config that
-  /// fails to load or that the engine refuses changes nothing.
+  /// SIGHUP: reload the same config file and reapply it through the API layer, on the request
+  /// worker (in turn with the work methods, which read the config; the reload's range check
+  /// must not hold up the API thread); a config that fails to load or that the engine refuses
+  /// changes nothing.
   void reload() {
+    if (stopping_) return;
+    if (!server_.post_work([this] { reload_now(); })) {
+      spdlog::error("SIGHUP: reload refused: the request queue is full; send SIGHUP again");
+    }
+  }
+
+  void reload_now() {
     const std::string source = args_.config_path.empty() ? "(embedded default)" : args_.config_path;
     spdlog::info("SIGHUP: reloading the config from {}", source);
     auto fresh = config::load(args_.config_path);

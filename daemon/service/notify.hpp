@@ -14,8 +14,10 @@ namespace spmscan::service {
 /// protocol). It asks the engine only through two probes, so it can be tested alone: READY=1
 /// once ready() holds (the first RT period with the driver active), then WATCHDOG=1 every half
 /// of WATCHDOG_USEC (when sd_watchdog_enabled) but only while alive() holds — a stalled RT
-/// thread stops the pings and systemd's WatchdogSec= restarts the daemon. Without NOTIFY_SOCKET
-/// it does nothing at all. Runs on the API thread's io_context.
+/// thread stops the pings and systemd's WatchdogSec= restarts the daemon. The pings run on the
+/// API thread's io_context, the control path itself: they stop when it is stuck, and only then,
+/// since no request's validation, fit or file I/O runs on it (those run on the request worker,
+/// whose long jobs the watchdog rightly ignores). Without NOTIFY_SOCKET it does nothing at all.
 class Notifier {
  public:
   /// A notifier asking `ready` and `alive` (called on the io_context's thread).

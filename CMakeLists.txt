@@ -13,11 +13,19 @@ endif()
 option(SPMSCAN_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(SPMSCAN_TESTS "Build the GoogleTest suite" ON)
 option(SPMSCAN_BENCH "Build the benchmarks (bench/run.sh)" OFF)
+option(SPMSCAN_FUZZ "Build the libFuzzer targets of fuzz/ (clang; fuzz/run.sh sets it)" OFF)
 
 # No FMA contraction: block and single-sample paths must round identically on every target.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 if(SPMSCAN_WERROR)
   add_compile_options(-Werror)
+endif()
+# Fuzz builds (fuzz/run.sh, clang): every library with ASan + UBSan and libFuzzer's coverage
+# hooks; the fuzz targets link libFuzzer's main (fuzz/CMakeLists.txt).
+if(SPMSCAN_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fsanitize=fuzzer-no-link -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -51,4 +59,8 @@ endif()
 
 if(SPMSCAN_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(SPMSCAN_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -138,9 +138,12 @@ std::vector<double> Table::values(int c, const std::vector<std::size_t>& rows) c
 }
 
 Table read_table(const std::string& path) {
+  return parse_table(read_all(path), path == "-" ? "stdin" : path);
+}
+
+Table parse_table(const std::string& text, const std::string& source) {
   Table t;
-  t.source = path == "-" ? "stdin" : path;
-  const std::string text = read_all(path);
+  t.source = source;
   bool separator_known = false;
   int first_row_line = 0, last_header_line = 0;
   std::string last_header;

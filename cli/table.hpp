@@ -41,4 +41,7 @@ struct Table {
 /// row whose column count differs from the first row's, an unreadable file or one without rows.
 Table read_table(const std::string& path);
 
+/// read_table() of text already read; `source` names it in messages ("stdin", the file name).
+Table parse_table(const std::string& text, const std::string& source);
+
 }  // namespace spmscan::cli

@@ -39,3 +39,4 @@ spmscan_test_suite(service spmscan_service)
 spmscan_test_suite(service_shell spmscan_shell)
 
 add_subdirectory(e2e)
+add_subdirectory(fuzz_replay)

@@ -1,0 +1,52 @@
+// tunables.cpp: fuzz target of the tunables loader — any bytes as <state_dir>/tunables.json
+// (on tmpfs), read by Persistence::load and applied over the config's defaults by
+// api::initial_settings, as the daemon does at start; the result must start an engine.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fuzz_rig.hpp"
+
+namespace {
+
+void write_file(const std::string& path, const std::uint8_t* data, std::size_t size) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (fd < 0) spmscan::fuzz::harness_failure("cannot write " + path);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    if (n <= 0) spmscan::fuzz::harness_failure("cannot write " + path);
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace spmscan;
+  static const config::DaemonConfig cfg = fuzz::rig_config(fuzz::scratch_dir() + "/tunables");
+  std::error_code ec;
+  std::filesystem::remove_all(cfg.state_dir, ec);
+  std::filesystem::create_directories(cfg.state_dir, ec);
+  api::Persistence persistence(cfg.state_dir);
+  write_file(persistence.path(), data, size);
+  std::vector<std::string> warnings;
+  const engine::Settings initial = api::initial_settings(cfg, persistence, &warnings);
+  // Whatever the file held, the daemon must start: the settings are the engine's to take.
+  auto driver = make_driver(cfg.driver);
+  auto info = driver->configure(cfg.driver_options, cfg.setup.sample_rate_hz);
+  if (!info) fuzz::harness_failure("null driver refused: " + info.error().message());
+  auto e = engine::Engine::make(cfg.setup, *driver, info.value(), initial, cfg.hard_limits);
+  if (!e) {
+    fuzz::harness_failure("tunables accepted by initial_settings but refused by the engine: " +
+                          e.error().message());
+  }
+  e.value()->shutdown();
+  return 0;
+}

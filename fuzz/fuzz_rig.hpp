@@ -5,7 +5,6 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -18,15 +17,10 @@
 #include "config/config.hpp"
 #include "drivers/driver.hpp"
 #include "engine/engine.hpp"
+#include "harness.hpp"
 #include "rpc/server.hpp"
 
 namespace spmscan::fuzz {
-
-/// A harness bug (not a finding in the code under test): say what and stop.
-[[noreturn]] inline void harness_failure(const std::string& what) {
-  std::fprintf(stderr, "fuzz harness: %s\n", what.c_str());
-  std::abort();
-}
 
 /// A scratch directory on tmpfs (/dev/shm, else /tmp), one per process, removed at exit.
 inline const std::string& scratch_dir() {

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "family/family.hpp"
-#include "fuzz_rig.hpp"
+#include "harness.hpp"
 #include "model/composite.hpp"
 #include "model/loop.hpp"
 #include "schema/loop_json.hpp"
@@ -40,7 +40,8 @@ void make_and_evaluate(const spmscan::LoopSpec& spec) {
     if (loop) evaluate(loop.value());
   } else {
     auto curve = make_family(std::get<FamilySpec>(spec));
-    if (!curve) harness_failure("a validated family refused by make_family: " + curve.error().message());
+    if (!curve)
+      harness_failure("a validated family refused by make_family: " + curve.error().message());
     evaluate(*curve.value());
   }
 }

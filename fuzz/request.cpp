@@ -31,9 +31,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace spmscan;
   fuzz::Rig rig(fuzz::scratch_dir() + "/request");
   bool too_long = false;
-  const auto lines = fuzz::session_lines(
-      std::string_view(reinterpret_cast<const char*>(data), size), rig.cfg.api.max_line_bytes,
-      &too_long);
+  const auto lines =
+      fuzz::session_lines(std::string_view(reinterpret_cast<const char*>(data), size),
+                          rig.cfg.api.max_line_bytes, &too_long);
   rpc::CallContext call{1};
   for (const std::string& line : lines) {
     const std::string reply = rig.server->handle_line(line, call);

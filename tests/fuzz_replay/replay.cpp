@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -38,9 +39,9 @@ std::size_t replay(const std::vector<fs::path>& files) {
     const std::string bytes{std::istreambuf_iterator<char>(in), {}};
     SCOPED_TRACE(f.string());
     std::fprintf(stderr, "replay %s (%zu bytes)\n", f.c_str(), bytes.size());
-    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()),
-                                     bytes.size()),
-              0);
+    EXPECT_EQ(
+        LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
+        0);
     ++n;
   }
   return n;

@@ -10,6 +10,7 @@
 
 #include "client_print.hpp"
 #include "loop_args.hpp"
+#include "schema/json_guard.hpp"
 
 namespace spmscan::cli {
 
@@ -80,12 +81,12 @@ json read_json_file(const std::string& path, const std::string& what) {
     if (!in) throw UsageError("cannot read " + what + " " + path + ": " + std::strerror(errno));
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
+  auto parsed = schema::parse_json(text);
+  if (!parsed) {
     throw UsageError("invalid JSON in " + what + " " + (path == "-" ? "stdin" : path) + ": " +
-                     e.what());
+                     parsed.error().message);
   }
+  return std::move(parsed.value());
 }
 
 }  // namespace spmscan::cli

@@ -8,6 +8,7 @@
 #include "client_print.hpp"
 #include "commands.hpp"
 #include "loop_args.hpp"
+#include "schema/json_guard.hpp"
 
 namespace spmscan::cli {
 
@@ -80,11 +81,11 @@ void add_call(CLI::App& app, ClientRun& run) {
         if (c->params == "-") {
           params = read_json_file("-", "PARAMS_JSON");
         } else if (!c->params.empty()) {
-          try {
-            params = json::parse(c->params);
-          } catch (const json::parse_error& e) {
-            throw UsageError("invalid PARAMS_JSON " + c->params + ": " + e.what());
+          auto parsed = schema::parse_json(c->params);
+          if (!parsed) {
+            throw UsageError("invalid PARAMS_JSON " + c->params + ": " + parsed.error().message);
           }
+          params = std::move(parsed.value());
         }
         if (!params.is_null() && !params.is_object() && !params.is_array()) {
           throw UsageError("invalid PARAMS_JSON " + c->params +

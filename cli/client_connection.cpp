@@ -14,6 +14,8 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/write.hpp>
 
+#include "schema/json_guard.hpp"
+
 namespace spmscan::cli {
 
 namespace asio = boost::asio;
@@ -203,12 +205,12 @@ std::optional<json> Connection::read_message(std::chrono::milliseconds wait, boo
   if (ec) throw std::runtime_error("cannot read from spmscand on " + path_ + ": " + ec.message());
   const std::string line = impl_->buffer.substr(0, n - 1);
   impl_->buffer.erase(0, n);
-  json message;
-  try {
-    message = json::parse(line);
-  } catch (const json::parse_error& e) {
-    throw std::runtime_error("garbled message from spmscand on " + path_ + ": " + e.what());
+  auto parsed = schema::parse_json(line);
+  if (!parsed) {
+    throw std::runtime_error("garbled message from spmscand on " + path_ + ": " +
+                             parsed.error().message);
   }
+  json message = std::move(parsed.value());
   if (!message.is_object()) {
     throw std::runtime_error("garbled message from spmscand on " + path_ +
                              ": not a JSON object: " + line.substr(0, 80));

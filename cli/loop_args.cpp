@@ -11,6 +11,7 @@
 
 #include "model/composite.hpp"
 #include "model/loop.hpp"
+#include "schema/json_guard.hpp"
 
 namespace spmscan::cli {
 
@@ -189,8 +190,11 @@ json LoopArgs::overlay(json j, const std::string& where) const {
       throw UsageError("invalid option --param " + kv + ": allowed KEY=VALUE, e.g. gamma_deg=30");
     }
     const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
-    json v = json::parse(text, nullptr, false);
-    if (v.is_discarded()) v = text;
+    auto parsed = schema::parse_json(text);
+    if (!parsed && parsed.error().kind != schema::JsonErrorKind::kSyntax) {
+      throw UsageError("invalid option --param " + kv + ": " + parsed.error().message);
+    }
+    json v = parsed ? std::move(parsed.value()) : json(text);
     try {
       j[json::json_pointer(key.front() == '/' ? key : "/" + key)] = std::move(v);
     } catch (const json::exception& e) {
@@ -262,12 +266,11 @@ std::vector<GivenLoop> LoopArgs::loops() const {
   for (const auto& file : params_files_) {
     if (file == "-" && ++stdin_uses > 1) throw UsageError("--params - (stdin) may be given once");
     const std::string name = file == "-" ? "stdin" : file;
-    json j;
-    try {
-      j = json::parse(read_all(file));
-    } catch (const json::parse_error& e) {
-      throw UsageError("--params " + name + " is not valid JSON: " + e.what());
+    auto parsed = schema::parse_json(read_all(file));
+    if (!parsed) {
+      throw UsageError("--params " + name + " is not valid JSON: " + parsed.error().message);
     }
+    const json j = std::move(parsed.value());
     if (!j.is_array()) {
       out.push_back({finish(j, name, "")});
       continue;

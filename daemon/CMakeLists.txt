@@ -20,7 +20,8 @@ target_compile_options(spmscan_engine PRIVATE -fno-math-errno)
 
 # spmscan_rpc: JSON-RPC 2.0 server on Boost.Asio (Unix socket, optional TCP).
 spmscan_daemon_lib(spmscan_rpc FOLDERS rpc
-                   LINK spmscan_model Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+                   LINK spmscan_model spmscan_schema Boost::headers nlohmann_json::nlohmann_json
+                        Threads::Threads)
 
 # spmscan_service: config, persistence and the API methods on the engine.
 spmscan_daemon_lib(spmscan_service FOLDERS config api

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <system_error>
 
+#include "schema/json_guard.hpp"
+
 namespace spmscan::api {
 
 using nlohmann::json;
@@ -49,23 +51,29 @@ void sync_dir(const std::string& dir) {
 Persistence::Persistence(std::string state_dir)
     : dir_(std::move(state_dir)), path_(dir_ + "/tunables.json") {}
 
+Result<json> Persistence::parse_text(std::string_view text) {
+  auto parsed = schema::parse_json(text);
+  if (!parsed)
+    return ParamError{"tunables.json", "(not JSON)", "a JSON object", parsed.error().message};
+  if (!parsed.value().is_object()) {
+    return ParamError{"tunables.json", std::string("(") + parsed.value().type_name() + ")",
+                      "a JSON object", "not a JSON object"};
+  }
+  return std::move(parsed.value());
+}
+
 void Persistence::load(std::vector<std::string>* warnings) {
   tunables_ = json::object();
   std::ifstream in(path_, std::ios::binary);
   if (!in) return;  // no file: nothing overridden
   std::ostringstream text;
   text << in.rdbuf();
-  std::string problem;
-  try {
-    json j = json::parse(text.str());
-    if (j.is_object()) {
-      tunables_ = std::move(j);
-      return;
-    }
-    problem = "not a JSON object";
-  } catch (const json::parse_error& e) {
-    problem = e.what();
+  auto parsed = parse_text(text.str());
+  if (parsed) {
+    tunables_ = std::move(parsed.value());
+    return;
   }
+  const std::string problem = parsed.error().reason;
   // Keep the bad file for inspection, out of the way of the next save.
   const std::string bad = path_ + ".bad";
   std::error_code ec;

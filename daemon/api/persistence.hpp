@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,11 @@ class Persistence {
   /// Reads the file into memory. A missing file is no overrides; an unreadable or corrupt one
   /// is renamed to tunables.json.bad, reported in `warnings` and ignored.
   void load(std::vector<std::string>* warnings);
+
+  /// The tunables in `text` (the content of tunables.json): one JSON object, read by the safe
+  /// parse (schema::parse_json: bounded depth, finite numbers, unique keys, UTF-8). Pure: no
+  /// I/O; the error's reason names the problem and its byte.
+  static Result<nlohmann::json> parse_text(std::string_view text);
 
   /// The overrides in memory (an object; empty when none).
   const nlohmann::json& tunables() const { return tunables_; }

@@ -9,6 +9,7 @@
 #include "api/settings_json.hpp"
 #include "config/fields.hpp"
 #include "drivers/driver.hpp"
+#include "schema/json_guard.hpp"
 
 namespace spmscan::config {
 
@@ -155,12 +156,9 @@ DaemonConfig read_config(const json& j) {
 }  // namespace
 
 Result<DaemonConfig> parse(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return ParamError{source, "(not JSON)", "a JSON object", e.what()};
-  }
+  auto parsed = schema::parse_json(text);
+  if (!parsed) return ParamError{source, "(not JSON)", "a JSON object", parsed.error().message};
+  const json j = std::move(parsed.value());
   try {
     DaemonConfig c = read_config(j);
     c.source = source;

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "schema/json_guard.hpp"
+
 namespace spmscan::rpc {
 
 using nlohmann::json;
@@ -62,12 +64,13 @@ void Dispatcher::add(const std::string& name, Handler h) {
 }
 
 json Dispatcher::handle(const std::string& line, CallContext& ctx) const {
-  json request;
-  try {
-    request = json::parse(line);
-  } catch (const json::parse_error& e) {
-    return error_reply(code::kParseError, std::string("parse error: ") + e.what(), nullptr);
+  schema::JsonResult parsed = schema::parse_json(line);
+  if (!parsed) {
+    const schema::JsonError& e = parsed.error();
+    return error_reply(code::kParseError, "parse error: " + e.message, nullptr,
+                       json{{"kind", schema::json_error_kind_name(e.kind)}, {"offset", e.offset}});
   }
+  const json request = std::move(parsed.value());
   if (!request.is_array()) return handle_one(request, ctx);
 
   if (request.empty()) {

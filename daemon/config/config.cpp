@@ -9,6 +9,7 @@
 #include "api/settings_json.hpp"
 #include "config/fields.hpp"
 #include "drivers/driver.hpp"
+#include "rpc/tcp_address.hpp"
 #include "schema/json_guard.hpp"
 
 namespace spmscan::config {
@@ -67,6 +68,7 @@ void read_api(const json& j, rpc::ServerConfig& a) {
     Fields t(*tcp, "/api/tcp");
     t.boolean("enabled", a.tcp_enabled);
     t.string("address", a.tcp_address);
+    if (auto r = rpc::tcp_bind_address(a.tcp_address); !r) throw FieldError{r.error()};
     int port = a.tcp_port;
     t.integer("port", port, 1, 65535);
     a.tcp_port = static_cast<unsigned short>(port);

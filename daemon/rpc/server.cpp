@@ -15,6 +15,7 @@
 #include "rpc/dispatch.hpp"
 #include "rpc/session.hpp"
 #include "rpc/socket_file.hpp"
+#include "rpc/tcp_address.hpp"
 
 namespace spmscan::rpc {
 
@@ -152,12 +153,9 @@ struct Server::Impl : SessionHost {
 
   Result<bool> open_tcp() {
     boost::system::error_code ec, ignored;
-    const auto address = asio::ip::make_address(cfg.tcp_address, ec);
-    if (ec) {
-      return ParamError{"/api/tcp_address", "\"" + cfg.tcp_address + "\"",
-                        "an IPv4 or IPv6 address (loopback: 127.0.0.1 or ::1)", ec.message()};
-    }
-    const asio::ip::tcp::endpoint endpoint(address, cfg.tcp_port);
+    const auto address = tcp_bind_address(cfg.tcp_address);
+    if (!address) return address.error();
+    const asio::ip::tcp::endpoint endpoint(address.value(), cfg.tcp_port);
     auto& acceptor = tcp_acceptor;
     acceptor.open(endpoint.protocol(), ec);
     if (!ec) acceptor.set_option(asio::socket_base::reuse_address(true), ec);

@@ -17,6 +17,7 @@
 
 #include "api/methods.hpp"
 #include "api/persistence.hpp"
+#include "api/state_lock.hpp"
 #include "config/config.hpp"
 #include "drivers/driver.hpp"
 #include "engine/engine.hpp"
@@ -223,6 +224,15 @@ int run(int argc, char** argv) {
   config::DaemonConfig cfg = std::move(loaded.value());
   if (args.log_level.empty()) set_log_level(cfg.log_level);
   spdlog::info("spmscand {}: config {}, driver {}", kVersion, cfg.source, cfg.driver);
+  // One daemon per state directory (two would overwrite each other's tunables.json).
+  api::StateLock state_lock;
+  if (!args.check_config) {
+    state_lock = api::StateLock::acquire(cfg.state_dir);
+    if (state_lock.outcome() == api::StateLock::Outcome::kHeld)
+      return refuse(exit_code::kConfig, state_lock.message());
+    if (state_lock.outcome() == api::StateLock::Outcome::kUnavailable)
+      spdlog::warn("state: {}", state_lock.message());
+  }
 
   std::unique_ptr<Driver> driver = make_driver(cfg.driver);
   if (!driver) {

@@ -9,6 +9,8 @@
 #include "api/settings_json.hpp"
 #include "config/fields.hpp"
 #include "drivers/driver.hpp"
+#include "rpc/tcp_address.hpp"
+#include "schema/json_guard.hpp"
 
 namespace spmscan::config {
 
@@ -66,6 +68,7 @@ void read_api(const json& j, rpc::ServerConfig& a) {
     Fields t(*tcp, "/api/tcp");
     t.boolean("enabled", a.tcp_enabled);
     t.string("address", a.tcp_address);
+    if (auto r = rpc::tcp_bind_address(a.tcp_address); !r) throw FieldError{r.error()};
     int port = a.tcp_port;
     t.integer("port", port, 1, 65535);
     a.tcp_port = static_cast<unsigned short>(port);
@@ -155,12 +158,9 @@ DaemonConfig read_config(const json& j) {
 }  // namespace
 
 Result<DaemonConfig> parse(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    return ParamError{source, "(not JSON)", "a JSON object", e.what()};
-  }
+  auto parsed = schema::parse_json(text);
+  if (!parsed) return ParamError{source, "(not JSON)", "a JSON object", parsed.error().message};
+  const json j = std::move(parsed.value());
   try {
     DaemonConfig c = read_config(j);
     c.source = source;

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "schema/json_guard.hpp"
+
 namespace spmscan::rpc {
 
 using nlohmann::json;
@@ -63,14 +65,15 @@ void Dispatcher::add(const std::string& name, Handler h, MethodClass c) {
 
 Plan Dispatcher::plan(const std::string& line) const {
   Plan plan;
-  json request;
-  try {
-    request = json::parse(line);
-  } catch (const json::parse_error& e) {
+  schema::JsonResult parsed = schema::parse_json(line);
+  if (!parsed) {
+    const schema::JsonError& e = parsed.error();
     plan.replies.push_back(
-        error_reply(code::kParseError, std::string("parse error: ") + e.what(), nullptr));
+        error_reply(code::kParseError, "parse error: " + e.message, nullptr,
+                    json{{"kind", schema::json_error_kind_name(e.kind)}, {"offset", e.offset}}));
     return plan;
   }
+  const json request = std::move(parsed.value());
   if (!request.is_array()) {
     plan_one(request, plan);
     return plan;

@@ -108,7 +108,7 @@ TEST_F(ControlPath, ControlRepliesOvertakeWorkAndWorkRepliesKeepTheirOrder) {
          request("stop", 3) + "\n");
   const json first = parse(a.read_line());
   EXPECT_EQ(first["id"], 3) << "the control reply comes first: " << first;
-  EXPECT_EQ(latch_.entered(), 1);
+  ASSERT_TRUE(soon([this] { return latch_.entered() == 1; }));
   latch_.open();
   EXPECT_EQ(parse(a.read_line())["id"], 1);
   EXPECT_EQ(parse(a.read_line())["id"], 2);
@@ -168,17 +168,19 @@ TEST_F(ControlPath, ReplyForAClosedClientIsDroppedAndTheServerGoesOn) {
     LineClient a(path_);
     a.send(request("block", 1) + "\n");
     ASSERT_TRUE(soon([this] { return latch_.entered() == 1; }));
-  }  // a closes while its work is pending
-  EXPECT_TRUE(eventually([this] { return server_->clients() == 0; }));
-  latch_.open();
+  }  // a closes while its work is pending: the session waits for it (as for a half-close)
   LineClient b(path_);
-  EXPECT_EQ(b.ping("after", 2), "after");
+  EXPECT_EQ(b.call("stop", nullptr, 2)["result"], true);
+  latch_.open();
+  // The reply has nowhere to go: dropped, and the session ends.
+  EXPECT_TRUE(eventually([this] { return server_->clients() == 1; }));
+  EXPECT_EQ(b.ping("after", 3), "after");
 }
 
 TEST_F(ControlPath, SubscribeRateBelowTheMinimumIsRefusedWithTheRange) {
   start_with();
   LineClient c(path_);
-  for (const json rate : {json(1e-300), json(0.001), json(0), json(-1)}) {
+  for (const double rate : {1e-300, 0.001, 0.0, -1.0}) {
     const json r = c.call("status.subscribe", {{"rate_hz", rate}}, 1);
     EXPECT_EQ(r["error"]["code"], code::kInvalidParams) << r;
     EXPECT_EQ(r["error"]["data"]["field"], "/rate_hz") << r;

@@ -165,7 +165,7 @@ TEST_F(JsonRpc, SubscribeValidatesRateAndNeedsAConnection) {
   server_.set_status_source([] { return json::object(); });
   expect_error(call(R"({"jsonrpc":"2.0","method":"status.subscribe","params":{"rate_hz":0},
                 "id":1})"),
-               code::kInvalidParams, "/rate_hz = 0 is invalid: allowed 0 < rate_hz <= ", 1);
+               code::kInvalidParams, "/rate_hz = 0 is invalid: allowed 0.01 <= rate_hz <= ", 1);
   expect_error(call(R"({"jsonrpc":"2.0","method":"status.subscribe","params":{"rate_hz":51},
                 "id":1})"),
                code::kInvalidParams, "max_status_rate_hz = 50", 1);

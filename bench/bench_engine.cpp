@@ -1,5 +1,6 @@
 // bench_engine.cpp: the engine's whole per-period pipeline rendered offline into the null driver,
-// against the HCE block of the same two axes alone.
+// against the HCE block of the same two axes alone; the range check of a frame against the full
+// render it stands for.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include "bench_report.hpp"
 #include "config/config.hpp"
 #include "drivers/driver.hpp"
+#include "engine/frame_range.hpp"
 #include "engine/renderer.hpp"
 #include "engine/snapshot.hpp"
 #include "hce/axis.hpp"
@@ -120,11 +122,57 @@ void BM_HceTwoAxes(benchmark::State& state) {
 }
 BENCHMARK(BM_HceTwoAxes);
 
+// The range check (engine::frame_range) of the daemon's default settings with a changed frame.
+void range_check(benchmark::State& state, bool render, ScanMode mode, int pixels, int lines,
+                 int turns) {
+  Setup s = daemon_default();
+  s.settings.trajectory.mode = mode;
+  s.settings.trajectory.frame.pixels_per_line = pixels;
+  s.settings.trajectory.frame.lines = lines;
+  s.settings.trajectory.spiral_turns = turns;
+  const auto snap = engine::make_snapshot(s.settings, s.cfg.setup, s.cfg.hard_limits);
+  if (!snap) {
+    skip(state, "snapshot refused: " + snap.error().message());
+    return;
+  }
+  std::uint64_t work = 0;
+  for (auto _ : state) {
+    const engine::RangeCheck r =
+        render ? engine::frame_range_render(*snap, {}) : engine::frame_range(*snap, {});
+    work = r.work;
+    benchmark::DoNotOptimize(r.max_V[0]);
+  }
+  state.counters["work"] = static_cast<double>(work);
+  state.counters["frame_samples"] = static_cast<double>(snap->trajectory.frame_samples());
+}
+
+void BM_RangeCheckRaster512(benchmark::State& state) {
+  range_check(state, false, ScanMode::kRaster, 512, 512, 0);
+}
+BENCHMARK(BM_RangeCheckRaster512);
+
+void BM_RangeCheckSpiral65536(benchmark::State& state) {
+  range_check(state, false, ScanMode::kSpiral, 128, 128, 65536);
+}
+BENCHMARK(BM_RangeCheckSpiral65536);
+
+// Baseline: the full render of a small frame (16 × 16 at 2 Hz, 2 × 450 000 samples).
+void BM_RangeRenderRaster16(benchmark::State& state) {
+  range_check(state, true, ScanMode::kRaster, 16, 16, 0);
+}
+BENCHMARK(BM_RangeRenderRaster16);
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return spmscan::bench::run_and_report(
       argc, argv,
       {{"engine render into the null driver, one core (100 kHz, 1 ms blocks)",
-        "BM_EngineRenderNull", "BM_HceTwoAxes", "Msamples/s", true}});
+        "BM_EngineRenderNull", "BM_HceTwoAxes", "Msamples/s", true},
+       {"range check of a 512 × 512 raster at 2 Hz (26 M samples a frame), vs the full render "
+        "of a 16 × 16 frame",
+        "BM_RangeCheckRaster512", "BM_RangeRenderRaster16", "ns/check"},
+       {"range check of a 65536-turn spiral (1.6 G samples a frame), vs the full render of a "
+        "16 × 16 frame",
+        "BM_RangeCheckSpiral65536", "BM_RangeRenderRaster16", "ns/check"}});
 }

@@ -433,13 +433,18 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
   if (!pm) return pm.error();
   // The path's box (approach start and target) must map into the compensable range.
   const AxisBox b = pm->box();
-  auto hx = HceAxis::make(Loop::make(s.loops[0]).value(), s.hce);
-  auto hy = HceAxis::make(Loop::make(s.loops[1]).value(), s.hce);
+  // The compensable range y0 ± by of each loop's inverse (HceAxis::y_min/y_max), without
+  // building the whole HCE, whose drive extremes scan 8k samples.
+  auto hx = HceInverse::make(Loop::make(s.loops[0]).value());
+  auto hy = HceInverse::make(Loop::make(s.loops[1]).value());
+  auto outside = [](const HceInverse& h, double t) {
+    return t < h.y0() - h.by() || t > h.y0() + h.by();
+  };
   for (double x : {b.x_min, b.x_max}) {
     for (double y : {b.y_min, b.y_max}) {
       const AxisNm t = win->axis_at_sample({x, y});
       const double tx = t.x + now.drift.applied.x, ty = t.y + now.drift.applied.y;
-      if (tx < hx->y_min() || tx > hx->y_max() || ty < hy->y_min() || ty > hy->y_max()) {
+      if (outside(*hx, tx) || outside(*hy, ty)) {
         return ParamError{"x_nm", check::num(r.x_nm) + ", y_nm = " + check::num(r.y_nm),
                           "a point whose path stays in the compensable range",
                           "the path reaches axis targets (" + check::num(tx) + ", " +

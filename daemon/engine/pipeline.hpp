@@ -1,22 +1,16 @@
 // pipeline.hpp: the per-block stages as plain functions over spans — the same code renders a
-// frame offline (range check, benchmarks) and runs in the RT thread.
+// frame offline (range check reference, benchmarks) and runs in the RT thread.
 #pragma once
 
 #include <cstdint>
 #include <span>
 
+#include "engine/frame_range.hpp"
 #include "engine/snapshot.hpp"
 #include "model/result.hpp"
 #include "scan/window.hpp"
 
 namespace spmscan::engine {
-
-/// A drive range that does not fit the limits, for errors ("X drive reaches 312.4 V, 12.4 V
-/// above limits.x.max_V").
-struct RangeCheck {
-  bool ok = true;
-  double min_V[3]{}, max_V[3]{};  ///< compensated drive range per channel over a whole frame
-};
 
 /// Window stage: axis targets of a block whose window moves from w0 (before the block) to w1
 /// (at its end) and whose drift offset moves from off0 to off1; sample i is blended towards w1
@@ -51,17 +45,5 @@ LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_s
 
 /// Moves *cur towards target by at most max_step; true while it had to limit.
 bool slew_towards(double* cur, double target, double max_step);
-
-/// The drive range of a snapshot's frame: renders the approach from the lower saturation point
-/// and two frames with copies of its HCE axes (the first frame starts from the approach's
-/// memory, the second from the first's), through the same stages as the RT thread, at a rate
-/// reduced so that the check stays fast (the path is the same; only its sampling is coarser).
-/// Uses the drive in use: compensated when settings.hce_enabled, else linear.
-RangeCheck frame_range(const Snapshot& s, AxisNm drift_offset);
-
-/// frame_range() against s.settings.limits; the error has field "frame", the reached voltage as
-/// value, the limits as allowed and the reason "X drive reaches 312.4 V, 12.4 V above
-/// limits.x.max_V".
-Result<RangeCheck> check_frame_range(const Snapshot& s, AxisNm drift_offset);
 
 }  // namespace spmscan::engine

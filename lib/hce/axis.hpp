@@ -65,7 +65,16 @@ class HceAxis {
   /// Drives for a block of targets: x[i] equals what drive(y[i]) would give, bit for bit.
   HceBlockReport drive_block(std::span<const double> y, std::span<double> x);
 
-  const TurningPointMemory& memory() const { return memory_; }    ///< the minor-loop history
+  const TurningPointMemory& memory() const { return memory_; }  ///< the minor-loop history
+  /// The branch the last target lies on as a map onto the major loop: drive() gives
+  /// x_off + kx·inverse().drive_unit(s_off + s_gain·y, dir, w) for every y along it.
+  struct BranchMap {
+    double dir, s_gain, s_off, kx, x_off, w;  ///< see BranchMap
+  };
+  /// The current branch map (after reset() or the last drive()); for offline range checks.
+  BranchMap branch_map() const {
+    return {map_.dir, map_.s_gain, map_.s_off, map_.kx, map_.x_off, map_.w};
+  }
   const HceInverse& inverse() const { return inverse_; }          ///< the major-loop inverse
   double y_min() const { return inverse_.y0() - inverse_.by(); }  ///< lowest compensable target
   double y_max() const { return inverse_.y0() + inverse_.by(); }  ///< highest compensable target

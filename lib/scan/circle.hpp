@@ -43,6 +43,12 @@ class Circle {
   /// Bound of max(|Δu|, |Δv|) per sample: the turn's 2π/n_turn plus the steepest ramp step.
   double max_step() const { return max_step_; }
   std::uint32_t turn_samples() const { return turn_; }  ///< n_turn, samples per revolution
+  std::uint32_t ramp_samples() const {
+    return step_;
+  }                                                   ///< n_step, samples of a ramp between circles
+  std::uint32_t strokes() const { return strokes_; }  ///< strokes per frame (circles and ramps)
+  /// Samples of stroke `stroke`: a turn, a ramp, or the return for the last.
+  std::uint32_t samples_of(std::uint32_t stroke) const { return stroke_samples(stroke); }
 
  private:
   Circle() = default;

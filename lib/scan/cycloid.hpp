@@ -40,6 +40,7 @@ class Cycloid {
   double max_step() const { return max_step_; }
   std::uint32_t turns_per_stroke() const { return turns_; }  ///< M
   const Raster& raster() const { return centre_.raster(); }  ///< the centre's raster
+  double radius() const { return radius_; }                  ///< ρ, frame units
 
  private:
   Cycloid(const RasterMode& centre, double radius, std::uint32_t turns);

@@ -90,6 +90,10 @@ class Raster {
 
   const RasterConfig& config() const { return cfg_; }     ///< the validated configuration
   const RasterTiming& timing() const { return timing_; }  ///< the realized timing
+  /// First image sample of a forward (true) or backward stroke.
+  std::uint32_t image_begin(bool forward) const { return stroke_[forward ? 0 : 1].image_begin; }
+  /// One past the last image sample of a forward (true) or backward stroke.
+  std::uint32_t image_end(bool forward) const { return stroke_[forward ? 0 : 1].image_end; }
 
  private:
   struct Stroke {                                               // one direction's sampling

@@ -50,6 +50,10 @@ class Spiral {
   double theta_of_arc(double s) const;
   /// Arc length from the centre to angle θ, s(θ).
   double arc_of_theta(double theta) const;
+  int turns() const { return turns_; }  ///< turns from the centre to the edge
+  /// Per sample: arc length at constant linear speed, Δθ at constant angular speed.
+  double sample_step() const { return ds_; }
+  bool constant_linear_speed() const { return linear_; }  ///< how θ advances per sample
 
  private:
   Spiral() = default;

@@ -80,6 +80,10 @@ double Trajectory::max_step() const {
   return std::visit([](const auto& m) { return m.max_step(); }, gen_);
 }
 
+std::uint64_t Trajectory::frame_offset(const TrajectoryState& s) const {
+  return std::visit([&](const auto& m) { return m.frame_offset(s); }, gen_);
+}
+
 double Trajectory::progress(const TrajectoryState& s) const {
   const auto done = std::visit([&](const auto& m) { return m.frame_offset(s); }, gen_);
   return std::clamp(static_cast<double>(done) / static_cast<double>(frame_samples()), 0.0, 1.0);

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <utility>
 #include <variant>
@@ -52,6 +53,13 @@ struct TrajectoryConfig {
 /// Where a generator stands; plain data so that a scan resumes across blocks.
 using TrajectoryState = RasterState;
 
+/// A linear form a·u + b·v of the frame coordinates: an axis target or the plane height less
+/// its constant (the window map is affine).
+struct LinearForm {
+  double a = 0.0;  ///< coefficient of u
+  double b = 0.0;  ///< coefficient of v
+};
+
 /// A validated trajectory of any mode. fill() is a closed-form function of the state, so any
 /// split into blocks gives the same output bit for bit; it never allocates.
 class Trajectory {
@@ -73,11 +81,23 @@ class Trajectory {
   /// Window::box and the voltage check.
   double u_extent() const;
   double v_extent() const;  ///< see u_extent()
+  /// Samples of s's frame before s (0 for a state fill() would restart).
+  std::uint64_t frame_offset(const TrajectoryState& s) const;
   /// Progress of state s through its frame, 0 … 1.
   double progress(const TrajectoryState& s) const;
   /// Bound of max(|Δu|, |Δv|) between consecutive samples, frame units, across line and frame
   /// boundaries too: the fastest the trajectory moves, per sample.
   double max_step() const;
+
+  /// Visits, in frame order, samples of frame `frame` such that every form of `forms` is
+  /// monotone over the samples between consecutive visited ones (so its turning samples are
+  /// among them), as runs: visit(first, count) for `count` consecutive samples from `first`.
+  /// The frame's first and last samples are visited. The work is O(strokes) for the rasters
+  /// and the circle, O(turns) for the spiral and the cycloid (closed-form turning points, the
+  /// samples each side of them), never O(samples).
+  void visit_key_samples(
+      std::uint64_t frame, std::span<const LinearForm> forms,
+      const std::function<void(const TrajectoryState&, std::uint32_t)>& visit) const;
 
   const TrajectoryConfig& config() const { return cfg_; }  ///< the validated configuration
 

@@ -186,7 +186,7 @@ put("config", "invalid_utf8.json", cfg_text.encode().replace(b'"default"', b'"\x
 cfg_variant("h1_sample_rate_1e400.json", lambda c: None, True, ('100000', '1e400'))
 cfg_variant("h1_park_minus_1e400.json", lambda c: None, True, ('"park_V": 0', '"park_V": -1e400'))
 cfg_variant("h1_lines_309_digits.json", lambda c: None, True, ('"lines": 128', '"lines": ' + BIG))
-cfg_variant("h1_unknown_key_2e308.json", lambda c: c.update(zoom=7), True, ('7', '2e308'))
+cfg_variant("h1_unknown_key_2e308.json", lambda c: c.update(zoom="@@"), True, ('"@@"', '2e308'))
 
 # ---- tunables (the sections persisted by the methods) ----
 tun = {

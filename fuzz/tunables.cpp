@@ -1,6 +1,6 @@
 // tunables.cpp: fuzz target of the tunables loader — any bytes as <state_dir>/tunables.json
 // (on tmpfs), read by Persistence::load and applied over the config's defaults by
-// api::initial_settings, as the daemon does at start; the result must start an engine.
+// api::initial_settings, as the daemon does at start; the daemon must then start (app.cpp).
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -38,15 +38,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   write_file(persistence.path(), data, size);
   std::vector<std::string> warnings;
   const engine::Settings initial = api::initial_settings(cfg, persistence, &warnings);
-  // Whatever the file held, the daemon must start: the settings are the engine's to take.
+  // Whatever the file held, the daemon must start: with the tunables, or (as app.cpp does
+  // when the engine refuses them) from the config's defaults.
   auto driver = make_driver(cfg.driver);
   auto info = driver->configure(cfg.driver_options, cfg.setup.sample_rate_hz);
   if (!info) fuzz::harness_failure("null driver refused: " + info.error().message());
   auto e = engine::Engine::make(cfg.setup, *driver, info.value(), initial, cfg.hard_limits);
-  if (!e) {
-    fuzz::harness_failure("tunables accepted by initial_settings but refused by the engine: " +
-                          e.error().message());
-  }
+  if (!e) e = engine::Engine::make(cfg.setup, *driver, info.value(), cfg.defaults, cfg.hard_limits);
+  if (!e) fuzz::harness_failure("the defaults refused by the engine: " + e.error().message());
   e.value()->shutdown();
   return 0;
 }

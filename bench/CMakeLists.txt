@@ -18,3 +18,9 @@ target_link_libraries(bench_engine PRIVATE spmscan_service benchmark::benchmark)
 add_executable(bench_daemon bench_daemon.cpp)
 target_include_directories(bench_daemon PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/daemon)
 target_link_libraries(bench_daemon PRIVATE spmscan_scan nlohmann_json::nlohmann_json Threads::Threads)
+
+# The load test's client side (bench/load.sh): a subscriber that never reads, loaded against
+# unloaded latency, soak samples.
+add_executable(load_client load_client.cpp)
+target_include_directories(load_client PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(load_client PRIVATE nlohmann_json::nlohmann_json)

@@ -19,6 +19,11 @@
 namespace spmscan::e2e {
 namespace {
 
+/// Failures (and successes) recorded so far in the running test: a case failed when it grew.
+int parts() {
+  return ::testing::UnitTest::GetInstance()->current_test_info()->result()->total_part_count();
+}
+
 const fs::path kSourceRoot = fs::path(SPMSCAND_CONFIG).parent_path().parent_path();
 const fs::path kCasesPath = kSourceRoot / "tests/e2e/malformed_cases.json";
 const fs::path kDocPath = kSourceRoot / "docs/malformed-input.md";
@@ -338,18 +343,24 @@ class MalformedTest : public DaemonTest {
 TEST_F(MalformedTest, EveryBadRequestIsRefusedAndChangesNothing) {
   ASSERT_TRUE(restart());
   const json cases = load_cases();
+  std::string failing;
   for (const json& c : cases["requests"]) {
     SCOPED_TRACE(c["id"].get<std::string>());
+    const int before = parts();
     run_request(c);
     expect_unchanged(c["id"]);
+    if (parts() != before) failing += " " + c["id"].get<std::string>();
   }
-  std::cout << "[ malformed ] " << cases["requests"].size() << " requests sent\n";
+  std::cout << "[ malformed ] " << cases["requests"].size()
+            << " requests sent; failing:" << (failing.empty() ? " none" : failing) << "\n";
 }
 
 TEST_F(MalformedTest, EveryBadConfigExits2NamingTheField) {
   const json cases = load_cases();
+  std::string failing;
   for (const json& c : cases["configs"]) {
     const std::string id = c["id"];
+    const int before = parts();
     const fs::path dir = dir_ / id;
     fs::create_directories(dir / "state");
     const fs::path file = dir / "spmscand.json";
@@ -365,12 +376,15 @@ TEST_F(MalformedTest, EveryBadConfigExits2NamingTheField) {
     std::ifstream in(dir / "stderr.txt");
     const std::string err{std::istreambuf_iterator<char>(in), {}};
     EXPECT_TRUE(code.has_value()) << id << ": --check-config did not finish in 30 s";
-    EXPECT_EQ(code.value_or(-1), 2) << id << " (134/139: it crashed): " << err;
+    EXPECT_EQ(code.value_or(-1), 2)
+        << id << ": exit " << code.value_or(-1) << " (134/139: a crash): " << err;
     const std::string missing = missing_words(c["words"], err);
     EXPECT_TRUE(missing.empty()) << id << ":" << missing << " not in stderr: " << err;
     EXPECT_TRUE(fs::is_empty(dir / "state")) << id << ": --check-config wrote the state dir";
+    if (parts() != before) failing += " " + id;
   }
-  std::cout << "[ malformed ] " << cases["configs"].size() << " configs checked\n";
+  std::cout << "[ malformed ] " << cases["configs"].size()
+            << " configs checked; failing:" << (failing.empty() ? " none" : failing) << "\n";
 }
 
 // The doc is rendered from the same file (tests/e2e/malformed_table.py): it lists every case.

@@ -1,0 +1,221 @@
+// load_client.cpp: the client side of bench/load.sh beside bench_daemon — a subscriber that
+// never reads (and how soon spmscand drops it), the engine's overruns and wake-up latency of a
+// loaded run against an unloaded one, and the soak's per-minute samples, as JSON lines.
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/e2e/rpc_client.hpp"
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+int usage() {
+  std::cerr << "usage: load_client stall SOCKET RATE_HZ TIMEOUT_S\n"
+               "       load_client latency UNLOADED_BEFORE UNLOADED_AFTER LOADED_BEFORE "
+               "LOADED_AFTER LABEL\n"
+               "       load_client sample SOCKET PID ELAPSED_S\n"
+               "       load_client figure NAME VALUE UNIT BASELINE BASELINE_NAME STATISTIC\n"
+               "(the *_BEFORE/*_AFTER files: status.get results saved by bench_daemon call)\n";
+  return 2;
+}
+
+// The same line as bench_daemon's figures (bench/bench_report.hpp's fields).
+void figure(const std::string& name, double value, const std::string& unit, double baseline,
+            const std::string& baseline_name, const std::string& statistic) {
+  std::cout << json{{"name", name},
+                    {"value", value},
+                    {"unit", unit},
+                    {"baseline", baseline},
+                    {"baseline_name", baseline_name},
+                    {"ratio", baseline != 0 ? value / baseline : 0.0},
+                    {"statistic", statistic}}
+                   .dump()
+            << "\n";
+}
+
+// `stall`: connects, subscribes at `rate_hz` and never reads a byte; waits (poll for the hang-up
+// only) until spmscand closes the connection or `timeout_s` passes. Prints whether and when it
+// was dropped and how much it had left unread in its socket.
+int stall(const std::string& socket, double rate_hz, double timeout_s) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, socket.c_str(), sizeof addr.sun_path - 1);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    std::cerr << "load_client: connect " << socket << ": " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  const std::string req = json{{"jsonrpc", "2.0"},
+                               {"id", 1},
+                               {"method", "status.subscribe"},
+                               {"params", {{"rate_hz", rate_hz}}}}
+                              .dump() +
+                          "\n";
+  if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) {
+    std::cerr << "load_client: send: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  const auto t0 = Clock::now();
+  const auto end = t0 + std::chrono::duration<double>(timeout_s);
+  bool dropped = false;
+  while (Clock::now() < end) {
+    pollfd p{fd, 0, 0};  // no POLLIN: only the hang-up is reported
+    if (::poll(&p, 1, 50) > 0 && (p.revents & (POLLHUP | POLLERR))) {
+      dropped = true;
+      break;
+    }
+  }
+  const double after = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Now read what was left unread (only after the drop, or at the timeout).
+  std::size_t bytes = 0, lines = 0;
+  char chunk[65536];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, dropped ? 1000 : 0) <= 0) break;
+    const ssize_t n = ::recv(fd, chunk, sizeof chunk, 0);
+    if (n <= 0) break;
+    bytes += static_cast<std::size_t>(n);
+    for (ssize_t k = 0; k < n; ++k)
+      lines += chunk[k] == '\n';
+  }
+  ::close(fd);
+  std::cout << json{{"dropped", dropped},
+                    {"after_s", after},
+                    {"unread_bytes", bytes},
+                    {"unread_lines", lines},
+                    {"rate_hz", rate_hz}}
+                   .dump()
+            << "\n";
+  return 0;
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// Wake-up latency histogram counts accumulated between two status.get results.
+std::vector<double> counts_between(const json& before, const json& after) {
+  auto a = after.at("wake_latency").at("counts").get<std::vector<double>>();
+  const auto b = before.at("wake_latency").at("counts").get<std::vector<double>>();
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k)
+    a[k] -= b[k];
+  return a;
+}
+
+// Upper edge (µs) of the power-of-two bin holding quantile q (bin 0 < 2 µs, bin k [2^k, 2^(k+1))),
+// as bench_daemon reads the same histogram.
+double bin_quantile(const std::vector<double>& counts, double q) {
+  double total = 0;
+  for (double c : counts)
+    total += c;
+  double acc = 0;
+  for (std::size_t k = 0; k < counts.size(); ++k) {
+    acc += counts[k];
+    if (acc >= q * total) return std::ldexp(1.0, static_cast<int>(k) + 1);
+  }
+  return std::ldexp(1.0, static_cast<int>(counts.size()));
+}
+
+double delta(const json& before, const json& after, const char* key) {
+  return after.at(key).get<double>() - before.at(key).get<double>();
+}
+
+// `latency`: overruns, underruns and wake-up latency percentiles of the loaded window against the
+// unloaded one (each the difference of two status.get results of its own daemon run).
+int latency(const std::string& ub, const std::string& ua, const std::string& lb,
+            const std::string& la, const std::string& label) {
+  const json u0 = read_json(ub), u1 = read_json(ua), l0 = read_json(lb), l1 = read_json(la);
+  const std::string base = "unloaded run, same script";
+  const double wakes = delta(l0, l1, "heartbeat");
+  figure("RT overruns, " + label, delta(l0, l1, "overruns"), "periods", delta(u0, u1, "overruns"),
+         base, "count in the window of " + std::to_string(static_cast<long>(wakes)) + " periods");
+  figure("output underruns, " + label, delta(l0, l1, "underrun_samples"), "samples",
+         delta(u0, u1, "underrun_samples"), base, "count in the window");
+  const auto lc = counts_between(l0, l1), uc = counts_between(u0, u1);
+  for (const auto& [q, name] : {std::pair{0.5, "p50"}, {0.99, "p99"}, {0.999, "p99.9"}})
+    figure("engine wake-up latency " + std::string(name) + ", " + label, bin_quantile(lc, q), "us",
+           bin_quantile(uc, q), base, "upper edge of the power-of-two bin");
+  figure("engine wake-up latency max, " + label, l1.at("wake_latency").at("max_us").get<double>(),
+         "us", u1.at("wake_latency").at("max_us").get<double>(), base,
+         "max since the daemon started (warm-up included)");
+  std::cerr << "load_client: sched_fifo=" << l1.value("sched_fifo", false)
+            << " memory_locked=" << l1.value("memory_locked", false)
+            << " state=" << l1.value("state", "") << " fault=" << l1.value("fault", json()).dump()
+            << "\n";
+  return 0;
+}
+
+// A field of /proc/PID/status in kB ("VmRSS"), or -1.
+long proc_kb(int pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
+  return -1;
+}
+
+// `sample`: one soak line — RSS, open descriptors, threads and the engine's counters.
+int sample(const std::string& socket, int pid, double elapsed_s) {
+  spmscan::e2e::RpcClient c;
+  json st;
+  if (c.connect(socket)) {
+    const json r = c.call("status.get");
+    if (r.contains("result")) st = r["result"];
+  }
+  std::size_t fds = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+    ++fds;
+  json line{{"t_s", elapsed_s},
+            {"rss_kB", proc_kb(pid, "VmRSS")},
+            {"hwm_kB", proc_kb(pid, "VmHWM")},
+            {"threads", proc_kb(pid, "Threads")},
+            {"fds", fds},
+            {"answered", st.is_object()}};
+  if (st.is_object()) {
+    line["overruns"] = st.value("overruns", -1);
+    line["underrun_samples"] = st.value("underrun_samples", -1);
+    line["wake_max_us"] = st["wake_latency"].value("max_us", -1.0);
+    line["state"] = st.value("state", "");
+    line["fault"] = st["fault"].value("latched", false);
+    line["frame"] = st["scan"].value("frame", -1);
+  }
+  std::cout << line.dump() << "\n";
+  return st.is_object() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> a(argv + 1, argv + argc);
+  try {
+    if (a.size() == 4 && a[0] == "stall") return stall(a[1], std::stod(a[2]), std::stod(a[3]));
+    if (a.size() == 6 && a[0] == "latency") return latency(a[1], a[2], a[3], a[4], a[5]);
+    if (a.size() == 4 && a[0] == "sample") return sample(a[1], std::stoi(a[2]), std::stod(a[3]));
+    if (a.size() == 7 && a[0] == "figure") {
+      figure(a[1], std::stod(a[2]), a[3], std::stod(a[4]), a[5], a[6]);
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "load_client: " << e.what() << "\n";
+    return 1;
+  }
+  return usage();
+}

@@ -5,7 +5,8 @@
 # and after — one JSON figure per line on stdout (bench/bench_report.hpp's fields).
 #   bench/load.sh [BUILD_DIR]                  the load (LOAD_SECONDS, default 20 s per window)
 #   bench/load.sh [BUILD_DIR] --soak [MINUTES]  the soak (default 30): the same load the whole time,
-#                                              a new stalled subscriber each minute, one JSON line
+#                                              (one client alone for its first fifth, the rtt
+#                                              baseline), a new stalled subscriber each minute, one JSON line
 #                                              per minute (RSS, descriptors, overruns, ...)
 # BUILD_DIR (default build-bench) must hold spmscand, bench_daemon and load_client
 # (-DSPMSCAN_BENCH=ON). Timings are reported, never asserted.
@@ -79,7 +80,8 @@ status() { "$bench" call "$sock" status.get >"$1"; }
 if [ -n "$soak" ]; then
   start_daemon soak
   t0=$(date +%s)
-  "$bench" rtt "$sock" "$clients" "$((soak * 60))" >"$tmp/soak-rtt.json" &
+  # bench_daemon rtt: one client alone for a fifth of the soak (its baseline), then the flood.
+  "$bench" rtt "$sock" "$clients" "$((soak * 48))" >"$tmp/soak-rtt.json" &
   bg+=($!)
   rss0=$(vmrss)
   for m in $(seq 0 "$soak"); do

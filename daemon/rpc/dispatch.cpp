@@ -73,7 +73,7 @@ Plan Dispatcher::plan(const std::string& line) const {
                     json{{"kind", schema::json_error_kind_name(e.kind)}, {"offset", e.offset}}));
     return plan;
   }
-  const json request = std::move(parsed.value());
+  json request = std::move(parsed.value());
   if (!request.is_array()) {
     plan_one(request, plan);
     return plan;

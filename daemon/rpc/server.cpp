@@ -88,10 +88,13 @@ struct Server::Impl : SessionHost {
 
   /// Control calls run here and now; the line's work calls go to the worker as one job, and
   /// the reply is sent when it is done (posted back to the API thread).
+  /// A line over kInlineParseBytes is parsed on the worker, and its control calls run (back on
+  /// the API thread) once its work is done.
   void dispatch(const std::string& line, const CallContext& ctx, ReplySink reply) override {
-    auto plan = std::make_shared<Plan>(dispatcher.plan(line));
+    const bool big = line.size() > kInlineParseBytes;
+    auto plan = std::make_shared<Plan>(big ? Plan{} : dispatcher.plan(line));
     CallContext here = ctx;
-    bool work = false;
+    bool work = big;
     for (const Call& c : plan->calls) {
       if (c.method_class == MethodClass::kControl) {
         plan->replies[c.slot] = run_call(c, here);
@@ -106,14 +109,23 @@ struct Server::Impl : SessionHost {
     std::size_t& queued = work_queued[ctx.client_id];
     PostResult posted = PostResult::kFull;
     if (queued < cfg.work_queue_per_client) {
-      posted = worker->post([this, plan, ctx, reply, token = std::weak_ptr<int>(alive)] {
+      auto text = big ? std::make_shared<std::string>(line) : nullptr;
+      posted = worker->post([this, plan, text, ctx, reply, token = std::weak_ptr<int>(alive)] {
         CallContext there = ctx;
+        if (text) *plan = dispatcher.plan(*text);
         for (const Call& c : plan->calls) {
           if (c.method_class == MethodClass::kWork) plan->replies[c.slot] = run_call(c, there);
         }
-        asio::post(io, [this, plan, reply, token, client = ctx.client_id] {
+        asio::post(io, [this, plan, big, reply, token, ctx] {
           if (token.expired()) return;
-          work_done(client);
+          work_done(ctx.client_id);
+          // A big line's control calls run here, on the API thread, after its work.
+          CallContext back = ctx;
+          for (const Call& c : plan->calls) {
+            if (big && c.method_class == MethodClass::kControl) {
+              plan->replies[c.slot] = run_call(c, back);
+            }
+          }
           reply(reply_line(*plan));
         });
       });
@@ -127,7 +139,8 @@ struct Server::Impl : SessionHost {
     reply(reply_line(*plan));
   }
 
-  /// Answers every work call of `plan` with kQueueFull (the worker did not take it).
+  /// Answers every work call of `plan` with kQueueFull (the worker did not take it); a big
+  /// line, not parsed yet, gets one such error with id null.
   void refuse_work(Plan& plan, PostResult why) const {
     const std::string text =
         why == PostResult::kStopped
@@ -142,6 +155,8 @@ struct Server::Impl : SessionHost {
         plan.replies[c.slot] = error_reply(code::kQueueFull, text, c.id, data);
       }
     }
+    if (plan.replies.empty())
+      plan.replies.push_back(error_reply(code::kQueueFull, text, nullptr, data));
   }
 
   void work_done(std::uint64_t client) {

@@ -36,6 +36,9 @@ inline constexpr double kMinStatusRateHz = 0.01;
 /// Default caps of the request worker's queue: lines of work waiting or running per client,
 /// and in all (ServerConfig::work_queue_per_client, work_queue_total).
 inline constexpr std::size_t kWorkQueuePerClient = 16;
+/// Lines longer than this are parsed on the request worker too, and their control elements run
+/// after their work: parsing megabytes of a fit's data must not hold up the API thread.
+inline constexpr std::size_t kInlineParseBytes = 64 * 1024;
 inline constexpr std::size_t kWorkQueueTotal = 256;
 
 /// Where a method runs. kControl: at once on the API thread, never behind other work — only for

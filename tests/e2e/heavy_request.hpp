@@ -19,7 +19,7 @@ inline std::string heavy_fit_request(int points, int id) {
     const double t = 10.0 * std::numbers::pi * i / points;
     const double v = 100.0 * std::sin(t);
     drive << (i ? "," : "") << v;
-    disp << (i ? "," : "") << 3.0 * v + 40.0 * std::cos(t);
+    disp << (i ? "," : "") << 3.0 * v - 40.0 * std::cos(t);
   }
   return R"({"jsonrpc":"2.0","method":"model.fit","id":)" + std::to_string(id) +
          R"(,"params":{"axis":"x","n":0,"drive_V":[)" + drive.str() + "],\"displacement_nm\":[" +

@@ -121,7 +121,7 @@ TEST_F(ControlPath, BatchRunsItsControlElementsAtOnceAndRepliesOnceWhenAllAreDon
   // The control element ran while the work element is still blocked.
   ASSERT_TRUE(soon([this] { return stops_.load() == 1; }))
       << "the batch's control element waited for its work element";
-  EXPECT_EQ(latch_.entered(), 1);
+  ASSERT_TRUE(soon([this] { return latch_.entered() == 1; }));
   latch_.open();
   const json replies = parse(a.read_line());
   ASSERT_TRUE(replies.is_array()) << replies;
@@ -175,6 +175,21 @@ TEST_F(ControlPath, ReplyForAClosedClientIsDroppedAndTheServerGoesOn) {
   // The reply has nowhere to go: dropped, and the session ends.
   EXPECT_TRUE(eventually([this] { return server_->clients() == 1; }));
   EXPECT_EQ(b.ping("after", 3), "after");
+}
+
+TEST_F(ControlPath, LineOverTheInlineParseSizeIsServedWholeOnTheWorker) {
+  start_with();
+  LineClient a(path_);
+  const std::string big(kInlineParseBytes, 'x');
+  a.send("[" + request("ping", 1, json::array({big})) + "," + request("status.unsubscribe", 2) +
+         "," + request("stop", 3) + "]\n");
+  const json replies = parse(a.read_line());
+  ASSERT_TRUE(replies.is_array()) << replies.dump().substr(0, 200);
+  ASSERT_EQ(replies.size(), 3u);
+  EXPECT_EQ(replies[0]["result"][0], big);
+  EXPECT_EQ(replies[1]["result"]["subscribed"], false);
+  EXPECT_EQ(replies[2]["result"], true);
+  EXPECT_EQ(stops_.load(), 1);
 }
 
 TEST_F(ControlPath, SubscribeRateBelowTheMinimumIsRefusedWithTheRange) {

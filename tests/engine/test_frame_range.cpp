@@ -2,6 +2,7 @@
 // mode, and its work on frames of 10⁹ samples and 65536 turns.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -137,10 +138,13 @@ RangeCheck checked(const Settings& s, std::uint64_t budget, const char* what) {
   auto snap = make_snapshot(s, setup, s.limits);
   EXPECT_TRUE(snap.ok()) << what << ": " << snap.error().message();
   if (!snap) return {};
+  const auto t0 = std::chrono::steady_clock::now();
   const RangeCheck r = frame_range(snap.value(), {});
-  std::printf("%s: %llu samples a frame, range check work %llu\n", what,
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s: %llu samples a frame, range check work %llu, %.0f ms (reported only)\n", what,
               static_cast<unsigned long long>(snap->trajectory.frame_samples()),
-              static_cast<unsigned long long>(r.work));
+              static_cast<unsigned long long>(r.work), ms);
   EXPECT_LT(r.work, budget) << what;
   return r;
 }

@@ -6,6 +6,11 @@
 #include <cstdlib>
 #include <new>
 
+#include <stdlib.h>
+
+#include <filesystem>
+
+#include "engine/output_page.hpp"
 #include "engine/rt_thread.hpp"
 #include "engine_fixture.hpp"
 
@@ -117,6 +122,60 @@ TEST(RtAllocations, NoneInTheRtThreadAcrossAFullSession) {
   EXPECT_GT(events, 10);
   EXPECT_EQ(rig.engine->status().fault, engine::Fault::kNone);
   EXPECT_EQ(g_rt_allocations.load(), 0);
+}
+
+// The output page's RT write (every period): plain stores, nothing allocated or freed.
+TEST(RtAllocations, NoneInTheOutputPageWrite) {
+  char tmpl[] = "/tmp/spmscan-page-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::filesystem::path dir = tmpl;
+  {
+    engine::OutputPage page = engine::OutputPage::open((dir / "outputs.page").string());
+    ASSERT_TRUE(page.mapped()) << page.error();
+    Status st;
+    page.begin(st);
+    g_rt_allocations.store(0);
+    t_counting = true;
+    for (int k = 0; k < 10000; ++k) {
+      st.heartbeat = static_cast<std::uint64_t>(k);
+      st.output_V = {0.001 * k, -0.002 * k, 0.0};
+      page.store(st);
+    }
+    t_counting = false;
+    EXPECT_EQ(g_rt_allocations.load(), 0);
+    const auto again = engine::OutputPage::open((dir / "outputs.page").string());
+    ASSERT_TRUE(again.previous().ok()) << again.previous().error().message;
+    EXPECT_EQ(again.previous().value().heartbeat, 9999u);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// A session whose RT thread writes the output page every period allocates nothing either.
+TEST(RtAllocations, NoneInTheRtThreadWithTheOutputPage) {
+  ClearHook clear;
+  char tmpl[] = "/tmp/spmscan-page-XXXXXX";
+  ASSERT_NE(mkdtemp(tmpl), nullptr);
+  const std::filesystem::path dir = tmpl;
+  engine::set_rt_thread_hook([] { t_counting = true; });
+  g_rt_allocations.store(0);
+  {
+    engine::EngineSetup setup = quick_setup();
+    setup.output_page_path = (dir / "outputs.page").string();
+    Rig rig(setup);
+    ASSERT_TRUE(rig.engine->output_page().mapped()) << rig.engine->output_page().error();
+    ASSERT_TRUE(rig.engine->scan_start().ok());
+    ASSERT_TRUE(rig.wait_state(State::kScanning));
+    ASSERT_TRUE(rig.wait([](const Status& st) { return st.frame_progress > 0.2; }));
+    rig.engine->emergency_stop();
+    ASSERT_TRUE(rig.wait([](const Status& st) { return st.state == State::kFault && st.parked; }));
+    rig.engine->shutdown();
+  }
+  EXPECT_EQ(g_rt_allocations.load(), 0);
+  const auto page = engine::OutputPage::open((dir / "outputs.page").string());
+  ASSERT_TRUE(page.previous().ok()) << page.previous().error().message;
+  EXPECT_TRUE(page.previous().value().clean);
+  EXPECT_EQ(page.previous().value().fault, engine::Fault::kEmergencyStop);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // dispatch.cpp: JSON-RPC 2.0 request validation, batches and method dispatch for one line.
 #include "rpc/dispatch.hpp"
+#include "rpc/auth.hpp"
 
 #include <exception>
 #include <optional>
@@ -100,6 +101,14 @@ json Dispatcher::handle_one(const json& r, CallContext& ctx) const {
   const bool notification = !r.contains("id");
   const json id = notification ? json(nullptr) : r["id"];
   const std::string& name = r["method"].get_ref<const std::string&>();
+  if (!ctx.authenticated && name != kLoginMethod) {
+    // Not executed, whatever it is: a TCP connection must log in first (docs/api.md).
+    if (notification) return nullptr;
+    return error_reply(code::kAuthRequired,
+                       "authentication required: call auth.login {\"token\": …} first on a TCP "
+                       "connection",
+                       id, json{{"method", name}});
+  }
   const auto method = methods_.find(name);
   if (method == methods_.end()) {
     if (notification) return nullptr;

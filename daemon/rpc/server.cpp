@@ -12,6 +12,7 @@
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "rpc/auth.hpp"
 #include "rpc/dispatch.hpp"
 #include "rpc/session.hpp"
 #include "rpc/socket_file.hpp"
@@ -107,6 +108,7 @@ struct Server::Impl : SessionHost {
   }
 
   void add_builtins() {
+    add_auth_methods(dispatcher, cfg.tcp_token);
     dispatcher.add("status.subscribe", [this](const json& params, CallContext& ctx) {
       const double rate = subscribe_rate(params, cfg.max_status_rate_hz);
       if (!status_source) {
@@ -151,6 +153,12 @@ struct Server::Impl : SessionHost {
   }
 
   Result<bool> open_tcp() {
+    // The config checks these too; the server holds to them whoever configured it.
+    if (auto r = check_tcp_address(cfg.tcp_address, cfg.tcp_allow_remote); !r) return r;
+    if (cfg.tcp_token.empty()) {
+      return ParamError{"/api/tcp/token_file", "\"" + cfg.tcp_token_file + "\"",
+                        "a token file (TCP needs a token)", "no token loaded"};
+    }
     boost::system::error_code ec, ignored;
     const auto address = asio::ip::make_address(cfg.tcp_address, ec);
     if (ec) {
@@ -201,12 +209,13 @@ struct Server::Impl : SessionHost {
         boost::system::error_code ignored;
         peer.set_option(asio::ip::tcp::no_delay(true), ignored);
       }
-      admit(Session::Socket(std::move(peer)), kind);
+      constexpr bool tcp = std::is_same_v<Acceptor, asio::ip::tcp::acceptor>;
+      admit(Session::Socket(std::move(peer)), kind, tcp ? Transport::kTcp : Transport::kUnix);
       accept(acceptor, kind);
     });
   }
 
-  void admit(Session::Socket socket, const char* kind) {
+  void admit(Session::Socket socket, const char* kind, Transport transport) {
     if (sessions.size() >= cfg.max_clients) {
       boost::system::error_code ignored;
       socket.close(ignored);
@@ -216,7 +225,7 @@ struct Server::Impl : SessionHost {
     }
     const std::uint64_t id = next_id++;
     auto s = std::make_shared<Session>(std::move(socket), id, cfg.max_line_bytes,
-                                       cfg.send_queue_messages, *this);
+                                       cfg.send_queue_messages, *this, transport);
     sessions.emplace(id, s);
     report(id, ClientEvent::kConnected, kind);
     s->start();

@@ -26,6 +26,8 @@ inline constexpr int kBusy = -32001;           ///< not allowed in the engine's 
 inline constexpr int kFault = -32002;          ///< a fault is latched: fault.reset first
 inline constexpr int kRange = -32003;          ///< the frame's drive would leave the voltage limits
 inline constexpr int kBatchTooLarge = -32004;  ///< a batch beyond the configured cap
+inline constexpr int kAuthRequired = -32010;   ///< TCP: a method before a successful auth.login
+inline constexpr int kAuthFailed = -32011;     ///< auth.login with a wrong or malformed token
 }  // namespace code
 
 /// An error a handler throws; the server turns it into the JSON-RPC error object. `message`
@@ -43,9 +45,17 @@ inline RpcError to_rpc_error(const ParamError& e, int error_code = code::kInvali
                   nlohmann::json{{"field", e.field}, {"value", e.value}, {"allowed", e.allowed}}};
 }
 
-/// Who is calling (for subscriptions and logging).
+/// How a caller reached the server: in process (tests), the Unix socket, or TCP.
+enum class Transport : std::uint8_t { kLocal, kUnix, kTcp };
+
+/// Who is calling (for subscriptions, access control and logging). A session keeps one for
+/// the life of its connection.
 struct CallContext {
   std::uint64_t client_id = 0;
+  Transport transport = Transport::kLocal;
+  bool authenticated = true;       ///< false on TCP until auth.login succeeds
+  int failed_logins = 0;           ///< wrong tokens on this connection
+  bool close_after_reply = false;  ///< set by auth.login after kMaxLoginFailures wrong tokens
 };
 
 /// A method: params (object, array or null) → result; throws RpcError to refuse.
@@ -75,6 +85,9 @@ struct ServerConfig {
   bool tcp_enabled = false;               ///< listen on TCP too
   std::string tcp_address = "127.0.0.1";  ///< TCP bind address (loopback by default)
   unsigned short tcp_port = 7766;         ///< TCP port
+  bool tcp_allow_remote = false;          ///< a non-loopback tcp_address is allowed
+  std::string tcp_token_file;             ///< the file the token was read from
+  std::string tcp_token;                  ///< what auth.login must present on TCP
   std::size_t max_line_bytes = 1 << 20;   ///< longest request line; longer: parse error, dropped
   std::size_t max_batch = 64;             ///< largest batch; larger: one kBatchTooLarge error
   std::size_t send_queue_messages = 256;  ///< per client; a client whose queue overflows is dropped

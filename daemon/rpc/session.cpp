@@ -18,11 +18,12 @@ namespace asio = boost::asio;
 using nlohmann::json;
 
 Session::Session(Socket socket, std::uint64_t id, std::size_t max_line_bytes,
-                 std::size_t send_queue_messages, SessionHost& host)
+                 std::size_t send_queue_messages, SessionHost& host, Transport transport)
     : socket_(std::move(socket)),
       id_(id),
       send_queue_messages_(send_queue_messages),
       host_(host),
+      ctx_{id, transport, transport != Transport::kTcp},
       in_(max_line_bytes + 1),  // the line and its newline
       push_timer_(socket_.get_executor()) {}
 
@@ -71,9 +72,9 @@ void Session::handle(std::string line) {
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
     line.pop_back();
   if (line.find_first_not_of(" \t") == std::string::npos) return;  // blank lines are framing
-  CallContext ctx{id_};
-  std::string reply = host_.dispatch(line, ctx);
+  std::string reply = host_.dispatch(line, ctx_);
   if (!reply.empty()) send(std::move(reply));
+  if (ctx_.close_after_reply && !closed_) finish(ClientEvent::kError, "too many failed auth.login");
 }
 
 void Session::send(std::string line) {

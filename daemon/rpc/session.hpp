@@ -41,8 +41,9 @@ class Session : public std::enable_shared_from_this<Session> {
   using Socket = boost::asio::generic::stream_protocol::socket;  ///< Unix or TCP stream
 
   /// A session on an accepted socket; start() begins reading.
+  /// A TCP session must log in (auth.login) before any other method runs.
   Session(Socket socket, std::uint64_t id, std::size_t max_line_bytes,
-          std::size_t send_queue_messages, SessionHost& host);
+          std::size_t send_queue_messages, SessionHost& host, Transport transport = Transport::kUnix);
 
   void start();  ///< starts the read loop
   /// Queues one line (the newline is added); drops the client when the queue is full.
@@ -69,6 +70,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::uint64_t id_;
   std::size_t send_queue_messages_;
   SessionHost& host_;
+  CallContext ctx_;  // the connection's caller: transport and login state
   boost::asio::streambuf in_;
   std::deque<std::string> out_;
   bool writing_ = false;

@@ -59,6 +59,12 @@ Result<bool> prepare_socket_path(const std::string& path) {
                           " does not exist (the config or systemd's "
                           "RuntimeDirectory= must create it)"};
   }
+  if ((st.st_mode & S_IWOTH) != 0 && (st.st_mode & S_ISVTX) == 0) {
+    return ParamError{kPathField, "\"" + path + "\"",
+                      "a path in a directory others cannot write to (or one with the sticky bit)",
+                      "directory " + dir + " has mode " + octal(st.st_mode & 07777) +
+                          ": anyone could replace the socket"};
+  }
   if (::lstat(path.c_str(), &st) != 0) {
     if (errno == ENOENT) return true;
     return ParamError{kPathField, "\"" + path + "\"", "a path the daemon may use",
@@ -80,7 +86,10 @@ Result<bool> prepare_socket_path(const std::string& path) {
 }
 
 Result<bool> set_socket_access(const std::string& path, unsigned mode, const std::string& group) {
-  if (mode > 0777) return ParamError{"/api/socket_mode", octal(mode), "0 … 0777", ""};
+  if (mode > 0777 || (mode & S_IWOTH) != 0) {
+    return ParamError{"/api/socket_mode", octal(mode), "0 … 0777 without o+w (e.g. 0660)",
+                      "the socket " + path + " would be writable by others: anyone could connect"};
+  }
   if (::chmod(path.c_str(), mode) != 0) {
     return ParamError{"/api/socket_mode", octal(mode), "0 … 0777",
                       "chmod " + path + ": " + errno_text(errno)};

@@ -1,0 +1,29 @@
+// privileges.hpp: the optional drop to run_as_user/run_as_group once real time is acquired.
+#pragma once
+
+#include <string>
+
+#include <sys/types.h>
+
+#include "model/result.hpp"
+
+namespace spmscan::service {
+
+/// The user and group to run as, looked up by name.
+struct Identity {
+  std::string user;
+  uid_t uid = 0;
+  gid_t gid = 0;
+};
+
+/// Looks up `user` (and `group`; empty: the user's primary group). Errors name the config
+/// field (/run_as_user, /run_as_group) and the name that does not exist.
+Result<Identity> lookup_identity(const std::string& user, const std::string& group);
+
+/// Drops to `who` for good: supplementary groups set to its group alone, then setgid, then
+/// setuid; RLIMIT_MEMLOCK is raised first (mlockall's MCL_FUTURE keeps locking what the
+/// unprivileged process allocates later). Verifies that root cannot be regained. Call after
+/// SCHED_FIFO and mlockall were granted and the sockets are bound: those are kept.
+Result<bool> drop_privileges(const Identity& who);
+
+}  // namespace spmscan::service

@@ -37,9 +37,14 @@ json commit(Context& ctx, const engine::Settings& next, const json& patch) {
   json reply = {{"settings_version", applied.value()}};
   if (!patch.empty()) {
     auto saved = ctx.persistence.merge(patch);
-    if (!saved) reply["save_error"] = saved.error().message();
+    if (!saved) report_save_error(ctx, reply, saved.error());
   }
   return reply;
+}
+
+void report_save_error(Context& ctx, json& reply, const ParamError& e) {
+  reply["save_error"] = e.message();
+  if (ctx.warn) ctx.warn("tunables: the change is in force but not saved: " + e.message());
 }
 
 std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& config,

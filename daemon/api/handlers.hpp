@@ -28,6 +28,9 @@ void add(rpc::Server& server, Context& ctx, const std::string& name, Method m);
 /// plus "save_error" when the change is in force but could not be saved.
 nlohmann::json commit(Context& ctx, const engine::Settings& next, const nlohmann::json& patch);
 
+/// Puts a failed save into the reply's "save_error" and warns through ctx.warn (the log).
+void report_save_error(Context& ctx, nlohmann::json& reply, const ParamError& e);
+
 /// The model profile `name`: a configured one, else one saved through the API (nullopt when
 /// neither exists or the saved one is no longer valid).
 std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& config,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct Context {
   /// When the daemon started, for server.info's uptime.
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   std::string version = "0.1.0";  ///< reported by server.info
+  /// Where a warning goes (the daemon sets it to its log): e.g. a change in force but not saved.
+  std::function<void(const std::string&)> warn = nullptr;
 };
 
 /// Registers every method (server.info, status.get, scan.*, move.to, model.*, drift.*,

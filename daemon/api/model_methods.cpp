@@ -144,7 +144,7 @@ json profiles(const json& params, Context& c) {
   }
   json reply = json::object();
   auto saved = c.persistence.merge({{"profiles", {{name, nullptr}}}});
-  if (!saved) reply["save_error"] = saved.error().message();
+  if (!saved) report_save_error(c, reply, saved.error());
   reply["deleted"] = name;
   return reply;
 }

@@ -56,7 +56,7 @@ json state_reset(const json& params, Context& c) {
   next.limits = c.config.hard_limits;
   json reply = commit(c, next, json::object());
   auto removed = c.persistence.reset();
-  if (!removed) reply["save_error"] = removed.error().message();
+  if (!removed) report_save_error(c, reply, removed.error());
   return reply;
 }
 

@@ -119,8 +119,8 @@ DataFile DataDir::open(const std::string& client_path, OpenMode mode,
     return refuse(PathRefusal::kNulByte, "the path holds a NUL byte");
   }
   if (client_path.size() > kMaxClientPathBytes) {
-    return refuse(PathRefusal::kTooLong, "longer than " + std::to_string(kMaxClientPathBytes) +
-                                             " bytes");
+    return refuse(PathRefusal::kTooLong,
+                  "longer than " + std::to_string(kMaxClientPathBytes) + " bytes");
   }
   const std::string root = real_path(dir_);
   if (root.empty()) return refuse(PathRefusal::kMissing, "the data directory does not exist");
@@ -141,7 +141,8 @@ DataFile DataDir::open(const std::string& client_path, OpenMode mode,
   const std::vector<std::string> parts = components(relative);
   if (parts.empty()) return refuse(PathRefusal::kEmpty, "it names no file");
   for (const std::string& c : parts) {
-    if (c == "..") return refuse(PathRefusal::kEscapes, "\"..\" may lead out of the data directory");
+    if (c == "..")
+      return refuse(PathRefusal::kEscapes, "\"..\" may lead out of the data directory");
     if (c.size() > kMaxNameBytes) {
       return refuse(PathRefusal::kTooLong,
                     "a component is longer than " + std::to_string(kMaxNameBytes) + " bytes");
@@ -154,11 +155,13 @@ DataFile DataDir::open(const std::string& client_path, OpenMode mode,
   std::string where = root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     where += "/" + parts[i];
-    const int next = ::openat(dir.fd, parts[i].c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    const int next =
+        ::openat(dir.fd, parts[i].c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (next < 0) {
       const int err = errno;
       struct stat st {};
-      if (::fstatat(dir.fd, parts[i].c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISLNK(st.st_mode)) {
+      if (::fstatat(dir.fd, parts[i].c_str(), &st, AT_SYMLINK_NOFOLLOW) == 0 &&
+          S_ISLNK(st.st_mode)) {
         return refuse(PathRefusal::kSymlink, where + " is a symbolic link");
       }
       if (err == ENOENT) return refuse(PathRefusal::kMissing, where + " does not exist");

@@ -21,15 +21,15 @@ enum class OpenMode : std::uint8_t { kRead, kCreate, kReplace };
 /// Why a client path was refused.
 enum class PathRefusal : std::uint8_t {
   kNone,
-  kEmpty,      ///< "" or a path naming the directory itself
-  kNulByte,    ///< a NUL byte inside
-  kTooLong,    ///< longer than kMaxClientPathBytes, or a component longer than kMaxNameBytes
-  kEscapes,    ///< a ".." component, or an absolute path outside the data directory
-  kSymlink,    ///< a symbolic link among the components (final or parents)
-  kNotRegular, ///< the file is a directory, a FIFO, a device, …
-  kExists,     ///< kCreate and the file exists
-  kMissing,    ///< the file (kRead) or a parent directory does not exist
-  kSystem,     ///< another error of the system (errno text in the message)
+  kEmpty,       ///< "" or a path naming the directory itself
+  kNulByte,     ///< a NUL byte inside
+  kTooLong,     ///< longer than kMaxClientPathBytes, or a component longer than kMaxNameBytes
+  kEscapes,     ///< a ".." component, or an absolute path outside the data directory
+  kSymlink,     ///< a symbolic link among the components (final or parents)
+  kNotRegular,  ///< the file is a directory, a FIFO, a device, …
+  kExists,      ///< kCreate and the file exists
+  kMissing,     ///< the file (kRead) or a parent directory does not exist
+  kSystem,      ///< another error of the system (errno text in the message)
 };
 
 /// A file opened for a client: its descriptor (owned; close it) and its absolute path, or why

@@ -59,7 +59,8 @@ Result<std::string> read_limited(int fd, const std::string& path, std::size_t li
 /// Checks the open file's type, owner and mode.
 std::optional<ParamError> check_file(int fd, const std::string& path) {
   struct stat st {};
-  if (::fstat(fd, &st) != 0) return token_error(path, "fstat: " + std::string(std::strerror(errno)));
+  if (::fstat(fd, &st) != 0)
+    return token_error(path, "fstat: " + std::string(std::strerror(errno)));
   if (!S_ISREG(st.st_mode)) return token_error(path, path + " is not a regular file");
   if (st.st_uid != ::geteuid()) {
     return token_error(path, path + " is owned by uid " + std::to_string(st.st_uid) +
@@ -84,7 +85,8 @@ Result<std::string> read_token_file(const std::string& path) {
                                           : "open: " + std::string(std::strerror(err)));
   }
   std::optional<ParamError> bad = check_file(fd, path);
-  Result<std::string> text = bad ? Result<std::string>(*bad) : read_limited(fd, path, kMaxTokenBytes + 2);
+  Result<std::string> text =
+      bad ? Result<std::string>(*bad) : read_limited(fd, path, kMaxTokenBytes + 2);
   ::close(fd);
   if (!text) return text;
   std::string token = text.value();
@@ -156,9 +158,8 @@ void add_auth_methods(Dispatcher& d, std::string token) {
     ++ctx.failed_logins;
     const int left = kMaxLoginFailures - ctx.failed_logins;
     if (left <= 0) ctx.close_after_reply = true;
-    const std::string what = presented == nullptr
-                                 ? "params must be {\"token\": \"…\"} (a string)"
-                                 : "the token is wrong";
+    const std::string what = presented == nullptr ? "params must be {\"token\": \"…\"} (a string)"
+                                                  : "the token is wrong";
     throw RpcError{code::kAuthFailed,
                    "auth.login refused: " + what +
                        (left > 0 ? "; " + std::to_string(left) + " attempts left on this connection"

@@ -31,9 +31,9 @@ Result<Identity> lookup_identity(const std::string& user, const std::string& gro
   struct passwd* found = nullptr;
   const int err = ::getpwnam_r(user.c_str(), &pw, buffer.data(), buffer.size(), &found);
   if (found == nullptr) {
-    return ParamError{"/run_as_user", quoted(user), "the name of an existing user",
-                      err != 0 ? "getpwnam: " + std::string(std::strerror(err))
-                               : "no such user " + quoted(user)};
+    return ParamError{
+        "/run_as_user", quoted(user), "the name of an existing user",
+        err != 0 ? "getpwnam: " + std::string(std::strerror(err)) : "no such user " + quoted(user)};
   }
   Identity who{user, pw.pw_uid, pw.pw_gid};
   if (group_name.empty()) return who;

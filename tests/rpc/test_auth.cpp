@@ -143,7 +143,8 @@ TEST(AuthDispatch, AnythingBeforeLoginIsRefusedWithItsOwnCodeAndNotRun) {
   EXPECT_EQ(r[0]["error"]["code"], code::kAuthRequired) << r;
   EXPECT_EQ(runs, 0);
 
-  r = call(R"({"jsonrpc":"2.0","id":4,"method":"auth.login","params":{"token":"wrong-token-wrong-token"}})");
+  r = call(
+      R"({"jsonrpc":"2.0","id":4,"method":"auth.login","params":{"token":"wrong-token-wrong-token"}})");
   EXPECT_EQ(r["error"]["code"], code::kAuthFailed) << r;
   r = call(R"({"jsonrpc":"2.0","id":5,"method":"auth.login","params":[1]})");
   EXPECT_EQ(r["error"]["code"], code::kAuthFailed) << r;
@@ -165,7 +166,8 @@ TEST(AuthDispatch, TheThirdWrongTokenAsksToClose) {
   Dispatcher d(8);
   add_auth_methods(d, kToken);
   CallContext ctx{7, Transport::kTcp, false};
-  const std::string bad = R"({"jsonrpc":"2.0","id":1,"method":"auth.login","params":{"token":"x"}})";
+  const std::string bad =
+      R"({"jsonrpc":"2.0","id":1,"method":"auth.login","params":{"token":"x"}})";
   for (int i = 1; i <= kMaxLoginFailures; ++i) {
     const json r = d.handle(bad, ctx);
     EXPECT_EQ(r["error"]["code"], code::kAuthFailed);

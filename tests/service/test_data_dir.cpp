@@ -111,7 +111,8 @@ TEST_F(DataDirTest, AbsolutePathsOutsideAreRefused) {
   expect_refused(dir.open("/etc/passwd", OpenMode::kRead), PathRefusal::kEscapes, "/etc/passwd");
   // A sibling whose name starts with the data directory's is outside too.
   ::mkdir((t.data + "2").c_str(), 0700);
-  expect_refused(dir.open(t.data + "2/x", OpenMode::kCreate), PathRefusal::kEscapes, t.data + "2/x");
+  expect_refused(dir.open(t.data + "2/x", OpenMode::kCreate), PathRefusal::kEscapes,
+                 t.data + "2/x");
   expect_refused(dir.open(t.data, OpenMode::kRead), PathRefusal::kEscapes, t.data);
   expect_refused(dir.open(t.data + "/", OpenMode::kRead), PathRefusal::kEmpty, t.data + "/");
 }

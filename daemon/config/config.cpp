@@ -9,6 +9,7 @@
 #include "api/settings_json.hpp"
 #include "config/fields.hpp"
 #include "drivers/driver.hpp"
+#include "rpc/auth.hpp"
 
 namespace spmscan::config {
 
@@ -58,6 +59,18 @@ void read_driver(const json& j, DaemonConfig& c) {
   f.finish();
 }
 
+/// TCP access (docs/api.md): a literal address, loopback unless allow_remote; when enabled, a
+/// token from a file only the daemon's user can read.
+void check_tcp(rpc::ServerConfig& a) {
+  if (auto r = rpc::check_tcp_address(a.tcp_address, a.tcp_allow_remote); !r) {
+    throw FieldError{r.error()};
+  }
+  if (!a.tcp_enabled) return;
+  auto token = rpc::read_token_file(a.tcp_token_file);
+  if (!token) throw FieldError{token.error()};
+  a.tcp_token = token.value();
+}
+
 void read_api(const json& j, rpc::ServerConfig& a) {
   Fields f(j, "/api");
   f.string("socket_path", a.socket_path);
@@ -69,8 +82,11 @@ void read_api(const json& j, rpc::ServerConfig& a) {
     int port = a.tcp_port;
     t.integer("port", port, 1, 65535);
     a.tcp_port = static_cast<unsigned short>(port);
+    t.boolean("allow_remote", a.tcp_allow_remote);
+    t.string("token_file", a.tcp_token_file);
     t.finish();
   }
+  check_tcp(a);
   f.size("max_batch", a.max_batch, 1, 4096);
   f.size("max_line_bytes", a.max_line_bytes, 1024, 64u << 20);
   f.size("send_queue_messages", a.send_queue_messages, 1, 1u << 16);
@@ -137,6 +153,12 @@ DaemonConfig read_config(const json& j) {
   }
   if (const json* v = f.object("api")) read_api(*v, c.api);
   f.string("state_dir", c.state_dir);
+  f.string("data_dir", c.data_dir);
+  f.string("run_as_user", c.run_as_user);
+  f.string("run_as_group", c.run_as_group);
+  if (c.run_as_user.empty() && !c.run_as_group.empty()) {
+    refuse("/run_as_group", c.run_as_group, "a group only together with /run_as_user");
+  }
   f.string("log_level", c.log_level, kLogLevels);
   f.finish();
   // Where the files live: the config, else systemd's directories, else the FHS defaults.
@@ -149,6 +171,7 @@ DaemonConfig read_config(const json& j) {
     const std::string state = env("STATE_DIRECTORY");
     c.state_dir = state.empty() ? std::string("/var/lib/spmscand") : state;
   }
+  if (c.data_dir.empty()) c.data_dir = c.state_dir + "/data";
   return c;
 }
 

@@ -31,6 +31,9 @@ struct DaemonConfig {
   std::map<std::string, ModelProfile> profiles;  ///< named models; "default" always exists
   rpc::ServerConfig api{};                       ///< socket paths, caps
   std::string state_dir;                         ///< where tunables persist (resolved)
+  std::string data_dir;      ///< the only place client-named files live (default <state_dir>/data)
+  std::string run_as_user;   ///< drop to this user once real time is acquired; empty: stay
+  std::string run_as_group;  ///< with run_as_user: this group instead of the user's own
   std::string log_level = "info";                ///< spdlog level name
   std::string source;                            ///< the file read, or "(embedded default)"
 };
@@ -40,7 +43,8 @@ const char* embedded_default();
 
 /// Parses and validates a configuration; an empty path takes the embedded default. The socket
 /// path defaults to $RUNTIME_DIRECTORY/spmscand.sock, else /run/spmscand/spmscand.sock, and the
-/// state directory to $STATE_DIRECTORY, else /var/lib/spmscand. The error names the field by
+/// state directory to $STATE_DIRECTORY, else /var/lib/spmscand, and the data directory to
+/// <state_dir>/data. A TCP token file is read here (see rpc/auth.hpp). The error names the field by
 /// its JSON path ("/engine/sample_rate_hz = 5e6 is invalid: allowed 1000 … 200000").
 Result<DaemonConfig> load(const std::string& path);
 

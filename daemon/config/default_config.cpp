@@ -60,7 +60,7 @@ const char* embedded_default() {
   },
   "api": {
     "socket_group": "",
-    "tcp": { "enabled": false, "address": "127.0.0.1", "port": 7766 },
+    "tcp": { "enabled": false, "address": "127.0.0.1", "port": 7766, "allow_remote": false, "token_file": "" },
     "max_batch": 64,
     "max_line_bytes": 1048576,
     "send_queue_messages": 256,

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,16 +16,19 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
+#include "api/data_dir.hpp"
 #include "api/methods.hpp"
 #include "api/persistence.hpp"
 #include "config/config.hpp"
 #include "drivers/driver.hpp"
 #include "engine/engine.hpp"
+#include "rpc/auth.hpp"
 #include "rpc/server.hpp"
 #include "service/args.hpp"
 #include "service/logging.hpp"
 #include "service/monitor.hpp"
 #include "service/notify.hpp"
+#include "service/privileges.hpp"
 #include "service/signals.hpp"
 
 namespace spmscan::service {
@@ -89,10 +93,18 @@ class Daemon {
             io_, [this](int signal) { stop(signal); }, [this] { reload(); }),
         park_timer_(io_) {
     ctx_.version = kVersion;
+    ctx_.warn = [](const std::string& w) { spdlog::warn("{}", w); };
   }
 
-  /// Registers the methods, listens, starts the engine and serves until stopped.
-  int run() {
+  /// Registers the methods, listens, starts the engine, drops to `identity` when given, and
+  /// serves until stopped.
+  int run(const std::optional<Identity>& identity) {
+    if (auto r = api::DataDir(cfg_.data_dir).create(identity ? identity->uid : uid_t(-1),
+                                                    identity ? identity->gid : gid_t(-1));
+        !r) {
+      spdlog::error("data_dir: {}", r.error().message());
+      return exit_code::kFailure;
+    }
     api::register_methods(server_, ctx_);
     server_.on_client_event(log_client_event);
     if (auto r = server_.listen(); !r) {
@@ -103,6 +115,11 @@ class Daemon {
                  cfg_.api.tcp_enabled
                      ? " and tcp " + cfg_.api.tcp_address + ":" + std::to_string(cfg_.api.tcp_port)
                      : std::string());
+    if (cfg_.api.tcp_enabled && !rpc::is_loopback_address(cfg_.api.tcp_address)) {
+      spdlog::warn("api: tcp {} is not a loopback address: reachable from the network "
+                   "(api.tcp.allow_remote is true; auth.login with the token is required)",
+                   cfg_.api.tcp_address);
+    }
     auto rt = start_engine(engine_);
     if (!rt) {
       spdlog::error("engine: cannot start: {}", rt.error().message());
@@ -110,6 +127,16 @@ class Daemon {
       return exit_code::kFailure;
     }
     log_rt_report(rt.value());
+    if (identity) {  // real time, memory lock and sockets are ours: give up root for good
+      if (auto r = drop_privileges(*identity); !r) {
+        spdlog::error("privileges: {}", r.error().message());
+        engine_.shutdown(1.0);
+        server_.close();
+        return exit_code::kFailure;
+      }
+      spdlog::info("privileges: running as {} (uid {}, gid {})", identity->user, identity->uid,
+                   identity->gid);
+    }
     notifier_.start();
     monitor_.start();
     io_.run();
@@ -248,6 +275,12 @@ int run(int argc, char** argv) {
     made = engine::Engine::make(cfg.setup, *driver, info.value(), cfg.defaults, cfg.hard_limits);
   }
   if (!made) return refuse(exit_code::kConfig, "config " + source + ": " + made.error().message());
+  std::optional<Identity> identity;
+  if (!cfg.run_as_user.empty()) {
+    auto who = lookup_identity(cfg.run_as_user, cfg.run_as_group);
+    if (!who) return refuse(exit_code::kConfig, "config " + source + ": " + who.error().message());
+    identity = who.value();
+  }
   if (args.check_config) {
     std::cout << "spmscand: config " << cfg.source << " is valid (driver " << cfg.driver << ", "
               << cfg.setup.sample_rate_hz << " samples/s)\n";
@@ -256,7 +289,7 @@ int run(int argc, char** argv) {
 
   std::unique_ptr<engine::Engine> engine = std::move(made.value());
   Daemon daemon(args, cfg, *engine, persistence);
-  return daemon.run();
+  return daemon.run(identity);
 }
 
 }  // namespace spmscan::service

@@ -25,9 +25,26 @@ std::chrono::milliseconds timeout_of(const ClientOptions& o) {
   return std::chrono::milliseconds(static_cast<long long>(std::ceil(o.timeout_s * 1000.0)));
 }
 
+/// The token in `path` (its first line), for auth.login; UsageError naming the file.
+std::string read_token(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UsageError("cannot read --token-file " + path + ": " + std::strerror(errno));
+  std::string token;
+  std::getline(in, token);
+  if (!token.empty() && token.back() == '\r') token.pop_back();
+  if (token.empty()) throw UsageError("--token-file " + path + " is empty");
+  return token;
+}
+
 }  // namespace
 
 Connection& ClientSession::connection() {
+  if (!connection_ && !options_.tcp.empty()) {
+    if (options_.token_file.empty()) {
+      throw UsageError("--tcp needs --token-file: spmscand requires auth.login on TCP");
+    }
+    connection_.emplace(options_.tcp, read_token(options_.token_file), timeout_of(options_));
+  }
   if (!connection_) {
     const std::string path = options_.socket.empty() ? default_socket_path() : options_.socket;
     connection_.emplace(path, timeout_of(options_));
@@ -43,6 +60,16 @@ CLI::App* add_client_command(CLI::App& parent, const std::string& name,
                   wrapped("spmscand's socket (default $RUNTIME_DIRECTORY/spmscand.sock, else "
                           "/run/spmscand/spmscand.sock)"))
       ->envname("SPMSCAN_SOCKET")
+      ->type_name("PATH");
+  cmd->add_option("--tcp", o->tcp,
+                  wrapped("connect over TCP to HOST:PORT instead of the socket (needs "
+                          "--token-file)"))
+      ->envname("SPMSCAN_TCP")
+      ->type_name("HOST:PORT");
+  cmd->add_option("--token-file", o->token_file,
+                  wrapped("the file holding spmscand's TCP token (api.tcp.token_file); sent in "
+                          "auth.login first"))
+      ->envname("SPMSCAN_TOKEN_FILE")
       ->type_name("PATH");
   cmd->add_option("--timeout", o->timeout_s, "longest wait for the connection and each reply, s")
       ->check(CLI::Range(0.001, kMaxTimeoutS))

@@ -8,7 +8,9 @@
 #include <cstdlib>
 
 #include <boost/asio/connect.hpp>
+#include <boost/asio/generic/stream_protocol.hpp>
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
 #include <boost/asio/read_until.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -53,7 +55,7 @@ std::string default_socket_path() {
 
 struct Connection::Impl {
   asio::io_context io;
-  asio::local::stream_protocol::socket socket{io};
+  asio::generic::stream_protocol::socket socket{io};  // Unix or TCP
   std::string buffer;  // bytes received and not yet taken as a message
   std::optional<asio::signal_set> signals;
   bool interrupted = false;
@@ -79,6 +81,21 @@ struct Connection::Impl {
     }
     return true;
   }
+
+  // Connects to `endpoint` within `timeout`; throws naming the peer (`fail` starts the text).
+  void connect(const asio::generic::stream_protocol::endpoint& endpoint, const std::string& fail,
+               std::chrono::milliseconds timeout) {
+    bool done = false;
+    error_code ec;
+    socket.async_connect(endpoint, [&](const error_code& e) {
+      ec = e;
+      done = true;
+    });
+    if (!wait(done, Clock::now() + timeout, false)) {
+      throw std::runtime_error(fail + "no answer within " + seconds_text(timeout) + " s");
+    }
+    if (ec) throw std::runtime_error(fail + ec.message() + " (is spmscand running?)");
+  }
 };
 
 Connection::Connection(std::string socket_path, std::chrono::milliseconds timeout)
@@ -91,16 +108,28 @@ Connection::Connection(std::string socket_path, std::chrono::milliseconds timeou
     throw std::runtime_error(fail + e.code().message() + " (a socket path has at most " +
                              std::to_string(sizeof(sockaddr_un::sun_path) - 1) + " bytes)");
   }
-  bool done = false;
-  error_code ec;
-  impl_->socket.async_connect(endpoint, [&](const error_code& e) {
-    ec = e;
-    done = true;
-  });
-  if (!impl_->wait(done, Clock::now() + timeout_, false)) {
-    throw std::runtime_error(fail + "no answer within " + seconds_text(timeout_) + " s");
+  impl_->connect(endpoint, fail, timeout_);
+}
+
+Connection::Connection(const std::string& host_port, const std::string& token,
+                       std::chrono::milliseconds timeout)
+    : path_(host_port), timeout_(timeout), impl_(std::make_unique<Impl>()) {
+  const std::string fail = "cannot connect to " + path_ + ": ";
+  const std::size_t colon = host_port.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == host_port.size()) {
+    throw std::runtime_error(fail + "expected HOST:PORT (e.g. 127.0.0.1:7766)");
   }
-  if (ec) throw std::runtime_error(fail + ec.message() + " (is spmscand running?)");
+  std::string host = host_port.substr(0, colon);
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  error_code ec;
+  asio::ip::tcp::resolver resolver(impl_->io);
+  const auto found = resolver.resolve(host, host_port.substr(colon + 1), ec);
+  if (ec || found.empty()) {
+    throw std::runtime_error(fail + (ec ? ec.message() : std::string("no address")));
+  }
+  impl_->connect(found.begin()->endpoint(), fail, timeout_);
+  call("auth.login", json{{"token", token}});
 }
 
 Connection::~Connection() = default;

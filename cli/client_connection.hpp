@@ -1,4 +1,4 @@
-// client_connection.hpp: one synchronous JSON-RPC 2.0 connection to spmscand's Unix socket.
+// client_connection.hpp: one synchronous JSON-RPC 2.0 connection to spmscand (Unix socket or TCP).
 #pragma once
 
 #include <chrono>
@@ -40,6 +40,10 @@ class Connection {
  public:
   /// Connects to `socket_path`; `timeout` bounds the connect and every wait for a reply.
   Connection(std::string socket_path, std::chrono::milliseconds timeout);
+  /// Connects over TCP to `host_port` ("127.0.0.1:7766", "[::1]:7766") and logs in with
+  /// auth.login {"token": token} (spmscand refuses every other method before it).
+  Connection(const std::string& host_port, const std::string& token,
+             std::chrono::milliseconds timeout);
   ~Connection();
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;
@@ -57,7 +61,7 @@ class Connection {
   /// True once SIGINT or SIGTERM arrived after catch_interrupts().
   bool interrupted() const;
 
-  const std::string& socket_path() const { return path_; }  ///< the path connected to
+  const std::string& socket_path() const { return path_; }  ///< the path (or host:port) connected to
 
  private:
   struct Impl;

@@ -7,6 +7,7 @@ command-line tool and a module to copy from:
     python3 spmscan_client.py status.get
     python3 spmscan_client.py --socket /run/spmscand/spmscand.sock scan.frame.set '{"size_x_nm": 500}'
     python3 spmscan_client.py --watch 5            # status.update notifications, one JSON a line
+    python3 spmscan_client.py --tcp 127.0.0.1:7766 --token-file ~/.spmscan-token status.get
 
     from spmscan_client import Client
     with Client("/run/spmscand/spmscand.sock") as c:
@@ -23,6 +24,17 @@ import socket
 import sys
 
 INVALID_PARAMS = -32602
+AUTH_REQUIRED = -32010  # TCP: a method before a successful auth.login
+AUTH_FAILED = -32011  # auth.login with a wrong token
+
+
+def read_token_file(path):
+    """The token in `path` (one line; the trailing newline dropped)."""
+    with open(path, "rb") as f:
+        token = f.read().decode("ascii").rstrip("\r\n")
+    if not token:
+        raise ValueError(f"token file {path} is empty")
+    return token
 
 
 def default_socket_path():
@@ -49,21 +61,29 @@ class Client:
     """One connection: call() matches replies by id; notifications that arrive while waiting
     for a reply are kept and handed out by notifications()."""
 
-    def __init__(self, path, timeout=5.0):
-        self.path = path
+    def __init__(self, path=None, timeout=5.0, tcp=None, token=None):
+        """Connects to the Unix socket `path`, or with tcp=(host, port) over TCP, where the
+        daemon requires `token` (see read_token_file): auth.login is sent first."""
+        self.path = path if tcp is None else f"{tcp[0]}:{tcp[1]}"
         self.timeout = timeout
-        self._sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        family = socket.AF_UNIX if tcp is None else socket.AF_INET6 if ":" in tcp[0] else socket.AF_INET
+        self._sock = socket.socket(family, socket.SOCK_STREAM)
         self._sock.settimeout(timeout)
         try:
-            self._sock.connect(path)
+            self._sock.connect(path if tcp is None else tcp)
         except OSError as e:
             self._sock.close()
             raise ConnectionError(
-                f"cannot connect to {path}: {e.strerror or e} (is spmscand running?)"
+                f"cannot connect to {self.path}: {e.strerror or e} (is spmscand running?)"
             ) from None
         self._file = self._sock.makefile("rb")
         self._next_id = 1
         self._pending = []
+        if tcp is not None:
+            if token is None:
+                self.close()
+                raise ValueError("a TCP connection needs a token (--token-file)")
+            self.call("auth.login", {"token": token})
 
     def __enter__(self):
         return self
@@ -129,6 +149,10 @@ class Client:
 def main():
     parser = argparse.ArgumentParser(description="Call a method of spmscand's JSON-RPC API.")
     parser.add_argument("--socket", default=default_socket_path(), help="spmscand's socket")
+    parser.add_argument("--tcp", metavar="HOST:PORT", default=os.environ.get("SPMSCAN_TCP"),
+                        help="connect over TCP instead of the socket (needs --token-file)")
+    parser.add_argument("--token-file", default=os.environ.get("SPMSCAN_TOKEN_FILE"),
+                        help="the file holding the daemon's TCP token (api.tcp.token_file)")
     parser.add_argument("--timeout", type=float, default=5.0, help="reply timeout, s")
     parser.add_argument("--watch", type=float, metavar="RATE_HZ",
                         help="subscribe to status and print each update (Ctrl-C ends)")
@@ -144,8 +168,18 @@ def main():
     except json.JSONDecodeError as e:
         parser.error(f"invalid params JSON: {e}")
 
+    tcp = None
+    if args.tcp is not None:
+        host, _, port = args.tcp.rpartition(":")
+        if not host or not port.isdigit():
+            parser.error(f"--tcp {args.tcp}: expected HOST:PORT")
+        if args.token_file is None:
+            parser.error("--tcp needs --token-file")
+        tcp = (host.strip("[]"), int(port))
+
     try:
-        with Client(args.socket, args.timeout) as client:
+        token = read_token_file(args.token_file) if tcp is not None else None
+        with Client(args.socket, args.timeout, tcp=tcp, token=token) as client:
             if args.watch is None:
                 print(json.dumps(client.call(args.method, params), indent=2, sort_keys=True))
                 return 0

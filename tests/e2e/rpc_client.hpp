@@ -1,6 +1,8 @@
-// rpc_client.hpp: a small blocking JSON-RPC 2.0 line client over a Unix socket, for the e2e tests.
+// rpc_client.hpp: a small blocking JSON-RPC 2.0 line client (Unix socket or TCP), for the e2e tests.
 #pragma once
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -39,6 +41,22 @@ class RpcClient {
     std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
     if (::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
       fail_errno("connect " + path);
+      close();
+      return false;
+    }
+    return true;
+  }
+  /// Connects to 127.0.0.1:`port` over TCP; false (errno kept in error()) when it cannot.
+  bool connect_tcp(unsigned short port) {
+    close();
+    fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd_ < 0) return fail_errno("socket");
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(port);
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+      fail_errno("connect 127.0.0.1:" + std::to_string(port));
       close();
       return false;
     }

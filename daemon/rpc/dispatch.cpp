@@ -1,5 +1,6 @@
 // dispatch.cpp: JSON-RPC 2.0 request validation, batches and method dispatch for one line.
 #include "rpc/dispatch.hpp"
+#include "rpc/auth.hpp"
 
 #include <exception>
 #include <optional>
@@ -97,8 +98,28 @@ Plan Dispatcher::plan(const std::string& line) const {
   return plan;
 }
 
+void gate(Plan& plan, const CallContext& ctx) {
+  if (ctx.authenticated) return;
+  std::vector<Call> allowed;
+  for (Call& c : plan.calls) {
+    if (c.method == kLoginMethod) {
+      allowed.push_back(std::move(c));
+      continue;
+    }
+    // Not executed, whatever it is: a TCP connection must log in first (docs/api.md).
+    if (!c.notification) {
+      plan.replies[c.slot] = error_reply(
+          code::kAuthRequired,
+          "authentication required: call auth.login {\"token\": …} first on a TCP connection", c.id,
+          json{{"method", c.method}});
+    }
+  }
+  plan.calls = std::move(allowed);
+}
+
 json Dispatcher::handle(const std::string& line, CallContext& ctx) const {
   Plan p = plan(line);
+  gate(p, ctx);
   for (const Call& c : p.calls)
     p.replies[c.slot] = run_call(c, ctx);
   return plan_reply(p);

@@ -33,6 +33,9 @@ struct Plan {
 
 /// The reply to one call: result or error, null for a notification. Never throws.
 nlohmann::json run_call(const Call& call, CallContext& ctx);
+/// Refuses every call but auth.login of an unauthenticated caller (kAuthRequired, not run);
+/// the login state is the one the line found when it arrived.
+void gate(Plan& plan, const CallContext& ctx);
 /// The reply of a plan whose calls have run: one object, a batch array, or null when none.
 nlohmann::json plan_reply(const Plan& plan);
 

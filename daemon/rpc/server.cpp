@@ -14,6 +14,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
 
+#include "rpc/auth.hpp"
 #include "rpc/dispatch.hpp"
 #include "rpc/session.hpp"
 #include "rpc/socket_file.hpp"
@@ -91,14 +92,22 @@ struct Server::Impl : SessionHost {
   /// the reply is sent when it is done (posted back to the API thread).
   /// A line over kInlineParseBytes is parsed on the worker, and its control calls run (back on
   /// the API thread) once its work is done.
-  void dispatch(const std::string& line, const CallContext& ctx, ReplySink reply) override {
+  void dispatch(const std::string& line, CallContext& ctx, ReplySink reply) override {
     const bool big = line.size() > kInlineParseBytes;
+    if (big && !ctx.authenticated) {
+      // Not even parsed: only a short auth.login line is taken before the login.
+      reply(to_line(error_reply(code::kAuthRequired,
+                                "authentication required: call auth.login {\"token\": …} first "
+                                "on a TCP connection",
+                                nullptr)));
+      return;
+    }
     auto plan = std::make_shared<Plan>(big ? Plan{} : dispatcher.plan(line));
-    CallContext here = ctx;
+    gate(*plan, ctx);
     bool work = big;
     for (const Call& c : plan->calls) {
       if (c.method_class == MethodClass::kControl) {
-        plan->replies[c.slot] = run_call(c, here);
+        plan->replies[c.slot] = run_call(c, ctx);  // auth.login changes the session's own
       } else {
         work = true;
       }
@@ -192,6 +201,7 @@ struct Server::Impl : SessionHost {
   }
 
   void add_builtins() {
+    add_auth_methods(dispatcher, cfg.tcp_token);
     // They act on the session, which lives on the API thread: control methods.
     dispatcher.add(
         "status.subscribe",
@@ -243,6 +253,12 @@ struct Server::Impl : SessionHost {
   }
 
   Result<bool> open_tcp() {
+    // The config checks these too; the server holds to them whoever configured it.
+    if (auto r = check_tcp_address(cfg.tcp_address, cfg.tcp_allow_remote); !r) return r;
+    if (cfg.tcp_token.empty()) {
+      return ParamError{"/api/tcp/token_file", "\"" + cfg.tcp_token_file + "\"",
+                        "a token file (TCP needs a token)", "no token loaded"};
+    }
     boost::system::error_code ec, ignored;
     const auto address = tcp_bind_address(cfg.tcp_address);
     if (!address) return address.error();
@@ -290,12 +306,13 @@ struct Server::Impl : SessionHost {
         boost::system::error_code ignored;
         peer.set_option(asio::ip::tcp::no_delay(true), ignored);
       }
-      admit(Session::Socket(std::move(peer)), kind);
+      constexpr bool tcp = std::is_same_v<Acceptor, asio::ip::tcp::acceptor>;
+      admit(Session::Socket(std::move(peer)), kind, tcp ? Transport::kTcp : Transport::kUnix);
       accept(acceptor, kind);
     });
   }
 
-  void admit(Session::Socket socket, const char* kind) {
+  void admit(Session::Socket socket, const char* kind, Transport transport) {
     if (sessions.size() >= cfg.max_clients) {
       refuse_client(std::move(socket));
       report(0, ClientEvent::kRefused,
@@ -304,7 +321,7 @@ struct Server::Impl : SessionHost {
     }
     const std::uint64_t id = next_id++;
     auto s = std::make_shared<Session>(std::move(socket), id, cfg.max_line_bytes,
-                                       cfg.send_queue_messages, *this);
+                                       cfg.send_queue_messages, *this, transport);
     sessions.emplace(id, s);
     report(id, ClientEvent::kConnected, kind);
     s->start();

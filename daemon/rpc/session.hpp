@@ -28,7 +28,7 @@ class SessionHost {
   virtual ~SessionHost() = default;
   /// Handles one request line: calls `reply` once with the reply line, at once or later (after
   /// the worker ran the line's work methods), or never when the server stops meanwhile.
-  virtual void dispatch(const std::string& line, const CallContext& ctx, ReplySink reply) = 0;
+  virtual void dispatch(const std::string& line, CallContext& ctx, ReplySink reply) = 0;
   /// The status object to push; may throw.
   virtual nlohmann::json status() = 0;
   /// A client event to report.
@@ -48,8 +48,9 @@ class Session : public std::enable_shared_from_this<Session> {
   using Socket = boost::asio::generic::stream_protocol::socket;  ///< Unix or TCP stream
 
   /// A session on an accepted socket; start() begins reading.
+  /// A TCP session must log in (auth.login) before any other method runs.
   Session(Socket socket, std::uint64_t id, std::size_t max_line_bytes,
-          std::size_t send_queue_messages, SessionHost& host);
+          std::size_t send_queue_messages, SessionHost& host, Transport transport = Transport::kUnix);
 
   void start();  ///< starts the read loop
   /// Queues one line (the newline is added); drops the client when the queue is full.
@@ -78,6 +79,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::uint64_t id_;
   std::size_t send_queue_messages_;
   SessionHost& host_;
+  CallContext ctx_;  // the connection's caller: transport and login state
   boost::asio::streambuf in_;
   std::deque<std::string> out_;
   bool writing_ = false;

@@ -110,7 +110,7 @@ struct Server::Impl : SessionHost {
     PostResult posted = PostResult::kFull;
     if (queued < cfg.work_queue_per_client) {
       auto text = big ? std::make_shared<std::string>(line) : nullptr;
-      posted = worker->post([this, plan, text, ctx, reply, token = std::weak_ptr<int>(alive)] {
+      posted = worker->post([this, plan, text, big, ctx, reply, token = std::weak_ptr<int>(alive)] {
         CallContext there = ctx;
         if (text) *plan = dispatcher.plan(*text);
         for (const Call& c : plan->calls) {

@@ -128,15 +128,16 @@ DataFile DataDir::open(const std::string& client_path, OpenMode mode,
   std::string relative = client_path;
   if (!client_path.empty() && client_path.front() == '/') {
     // Absolute: it must lie in the data directory, as configured or as resolved.
-    relative.clear();
+    bool inside = false;
     for (const std::string& base : {dir_, root}) {
       const std::string prefix = base.back() == '/' ? base : base + "/";
       if (client_path.compare(0, prefix.size(), prefix) == 0) {
         relative = client_path.substr(prefix.size());
+        inside = true;
         break;
       }
     }
-    if (relative.empty()) return refuse(PathRefusal::kEscapes, "outside the data directory");
+    if (!inside) return refuse(PathRefusal::kEscapes, "outside the data directory");
   }
   const std::vector<std::string> parts = components(relative);
   if (parts.empty()) return refuse(PathRefusal::kEmpty, "it names no file");

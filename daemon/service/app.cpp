@@ -128,12 +128,14 @@ class Daemon {
     }
     log_rt_report(rt.value());
     if (identity) {  // real time, memory lock and sockets are ours: give up root for good
-      if (auto r = drop_privileges(*identity); !r) {
+      std::string note;
+      if (auto r = drop_privileges(*identity, rt.value().memory_locked, &note); !r) {
         spdlog::error("privileges: {}", r.error().message());
         engine_.shutdown(1.0);
         server_.close();
         return exit_code::kFailure;
       }
+      if (!note.empty()) spdlog::warn("privileges: {}", note);
       spdlog::info("privileges: running as {} (uid {}, gid {})", identity->user, identity->uid,
                    identity->gid);
     }

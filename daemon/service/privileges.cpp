@@ -7,6 +7,7 @@
 
 #include <grp.h>
 #include <pwd.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -49,12 +50,20 @@ Result<Identity> lookup_identity(const std::string& user, const std::string& gro
   return who;
 }
 
-Result<bool> drop_privileges(const Identity& who) {
-  if (::geteuid() == 0) {
-    // The locked memory stays locked, and MCL_FUTURE goes on locking new allocations: without
-    // CAP_IPC_LOCK they would fail once past the limit.
+Result<bool> drop_privileges(const Identity& who, bool memory_locked, std::string* note) {
+  if (memory_locked && who.uid != 0) {
+    // mlockall's MCL_FUTURE goes on locking what the process allocates; without CAP_IPC_LOCK
+    // that fails once past RLIMIT_MEMLOCK (std::bad_alloc). Lift the limit, or else keep what is
+    // locked now (the RT thread allocates nothing later) and lock no more.
     const rlimit unlimited{RLIM_INFINITY, RLIM_INFINITY};
-    ::setrlimit(RLIMIT_MEMLOCK, &unlimited);
+    if (::setrlimit(RLIMIT_MEMLOCK, &unlimited) != 0) {
+      const int err = errno;
+      if (::mlockall(MCL_CURRENT) != 0) return drop_error(who, "mlockall(MCL_CURRENT)", errno);
+      if (note != nullptr) {
+        *note = std::string("RLIMIT_MEMLOCK cannot be lifted (") + std::strerror(err) +
+                "): the memory locked so far stays locked, later allocations are not locked";
+      }
+    }
   }
   if (::setgroups(1, &who.gid) != 0) return drop_error(who, "setgroups", errno);
   if (::setgid(who.gid) != 0) return drop_error(who, "setgid", errno);

@@ -21,9 +21,10 @@ struct Identity {
 Result<Identity> lookup_identity(const std::string& user, const std::string& group);
 
 /// Drops to `who` for good: supplementary groups set to its group alone, then setgid, then
-/// setuid; RLIMIT_MEMLOCK is raised first (mlockall's MCL_FUTURE keeps locking what the
-/// unprivileged process allocates later). Verifies that root cannot be regained. Call after
-/// SCHED_FIFO and mlockall were granted and the sockets are bound: those are kept.
-Result<bool> drop_privileges(const Identity& who);
+/// setuid, and verifies that root cannot be regained. Call after SCHED_FIFO and mlockall were
+/// granted and the sockets are bound: those are kept. With `memory_locked`, RLIMIT_MEMLOCK is
+/// lifted first (mlockall's MCL_FUTURE would make later allocations fail past it); when that
+/// is not permitted, the memory locked so far stays locked and no more is, said in `note`.
+Result<bool> drop_privileges(const Identity& who, bool memory_locked, std::string* note);
 
 }  // namespace spmscan::service

@@ -2,6 +2,7 @@
 // the socket directory, the privilege drop, and a failed tunable save in the log.
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <pwd.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -93,7 +94,7 @@ TEST_F(AccessTest, TcpMethodsBeforeLoginAreRefusedAndDoNotRun) {
   EXPECT_TRUE(r.contains("result")) << r;
   r = tcp.call("emergency_stop");
   EXPECT_TRUE(r.contains("result")) << r;
-  EXPECT_EQ(ok("status.get").value("state", ""), "fault");
+  EXPECT_TRUE(wait_state("fault", 10s).is_object()) << "emergency_stop after auth.login runs";
   EXPECT_NE(ok("limits.get"), limits_before);
 }
 
@@ -156,12 +157,15 @@ TEST_F(AccessTest, RunAsUserDropsEveryThreadAfterTheStart) {
   ASSERT_TRUE(start(c));
   ASSERT_TRUE(
       wait_status([](const json& s) { return s.contains("state"); }, 10s, "a status").is_object());
+  const passwd* nobody = ::getpwnam("nobody");
+  ASSERT_NE(nobody, nullptr);
+  const std::string u = std::to_string(nobody->pw_uid);
+  const std::string want = "Uid:\t" + u + "\t" + u + "\t" + u + "\t" + u;
   const std::string proc = "/proc/" + std::to_string(daemon_.pid());
-  EXPECT_EQ(uid_line(proc + "/status"), "Uid:\t65534\t65534\t65534\t65534");
+  EXPECT_EQ(uid_line(proc + "/status"), want);
   int tasks = 0;
   for (const auto& t : fs::directory_iterator(proc + "/task")) {
-    EXPECT_EQ(uid_line(t.path().string() + "/status"), "Uid:\t65534\t65534\t65534\t65534")
-        << t.path();
+    EXPECT_EQ(uid_line(t.path().string() + "/status"), want) << t.path();
     ++tasks;
   }
   EXPECT_GE(tasks, 2) << "the API and the RT thread";
@@ -170,7 +174,7 @@ TEST_F(AccessTest, RunAsUserDropsEveryThreadAfterTheStart) {
   struct stat st {};
   ASSERT_EQ(::stat((state_dir() / "data").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 07777, 0750u);
-  EXPECT_EQ(st.st_uid, 65534u);
+  EXPECT_EQ(st.st_uid, nobody->pw_uid);
 }
 
 TEST_F(AccessTest, AnUnknownRunAsUserIsRefusedNamingIt) {
@@ -191,7 +195,7 @@ TEST_F(AccessTest, AFailedTunableSaveIsLoggedWithPathAndReason) {
   const json r = ok("scan.frame.set", {{"lines", 64}});
   ASSERT_TRUE(r.is_object());
   ASSERT_TRUE(r.contains("save_error")) << r;
-  const std::string tmp = (state_dir() / "tunables.json.tmp").string();
+  const std::string tmp = state_dir().string();  // the directory that cannot be made
   EXPECT_NE(r["save_error"].get<std::string>().find(tmp), std::string::npos) << r;
   std::string err;
   for (int i = 0; i < 200; ++i) {

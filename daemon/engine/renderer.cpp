@@ -103,6 +103,16 @@ void Renderer::fault(Fault f) {
 }
 
 void Renderer::driver_result(DriverCode c, int queue_full_limit) {
+  if (c != DriverCode::kOk && c != DriverCode::kUnderrun) {  // the block was not output
+    out_ = out_before_;
+    bool parked = true;
+    for (int k = 0; k < 3; ++k)
+      parked = parked && out_[k] == snap_->settings.limits.channel[k].park_V;
+    if (state_ == State::kIdle && !parked) set_state(State::kParking);
+    status_.output_V = out_;
+    status_.parked = parked;
+    status_.state = state_;
+  }
   if (c == DriverCode::kQueueFull) {
     if (++queue_full_run_ >= queue_full_limit) fault(Fault::kDriverQueueFull);
     return;
@@ -445,6 +455,7 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
   for (int c = 0; c < 3; ++c)
     parked_before = parked_before && out_[c] == s.settings.limits.channel[c].park_V;
   const std::uint64_t t1 = now_ns();
+  out_before_ = out_;
   std::uint32_t clamped = 0;
   for (int c = 0; c < 3; ++c) {
     const LimitStats ls = limit_channel({volts_[c].data(), n}, lo_[c], hi_[c],

@@ -41,7 +41,9 @@ class Renderer {
   /// Latches a fault (the first one is kept): enable off, ramp to park, memory invalid.
   void fault(Fault f);
   /// The driver's answer to the last block: device errors latch, a full queue latches once it
-  /// stayed full for `queue_full_limit` blocks in a row.
+  /// stayed full for `queue_full_limit` blocks in a row. A block the driver did not output
+  /// (anything but kOk and kUnderrun) leaves the output where the last one did: the slew stage
+  /// goes on from there, so the next block cannot jump.
   void driver_result(DriverCode c, int queue_full_limit);
   /// The output lacked `samples` (an underrun): a scan skips them so that it stays in time with
   /// the output clock (the slew stage keeps the drive from jumping); `fault_samples` or more
@@ -108,6 +110,7 @@ class Renderer {
   std::uint64_t drift_generation_ = 0, drift_epoch_ = 0;
 
   std::array<double, 3> out_{}, lo_{}, hi_{};
+  std::array<double, 3> out_before_{};  // out_ before the last block (the driver's output)
   double blend_ = 1.0;
   AxisNm target_{};
   int queue_full_run_ = 0;

@@ -167,6 +167,28 @@ Check read_queue_samples(const nlohmann::json& options, std::uint32_t fifo_sampl
   return std::nullopt;
 }
 
+Check read_inject(const nlohmann::json& options, InjectOptions* out) {
+  static constexpr const char* kKeys[] = {"fail_write_at", "stall_write_at", "stall_s"};
+  if (!options.is_object() || !options.contains("inject")) return std::nullopt;
+  const nlohmann::json& j = options["inject"];
+  const std::string path = join(kRoot, "inject");
+  if (auto e = check_object(j, path, kKeys)) return e;
+  if (j.is_null()) return std::nullopt;
+  constexpr std::uint64_t kMaxWrite = 1ull << 53;
+  InjectOptions o;
+  if (auto e = read_uint(j, "fail_write_at", path, 1, kMaxWrite, &o.fail_write_at)) return e;
+  if (auto e = read_uint(j, "stall_write_at", path, 1, kMaxWrite, &o.stall_write_at)) return e;
+  if (auto e = read_number(j, "stall_s", path, 1e-6, 60.0, &o.stall_s)) return e;
+  if ((o.stall_write_at != 0) != j.contains("stall_s")) {
+    return ParamError{path + (o.stall_write_at != 0 ? ".stall_s" : ".stall_write_at"),
+                      "absent",
+                      "stall_write_at and stall_s given together",
+                      {}};
+  }
+  *out = o;
+  return std::nullopt;
+}
+
 Check check_file_path(const std::string& field, const std::string& path) {
   const std::string allowed = "a file path in an existing directory";
   if (path.empty()) return ParamError{field, "\"\"", allowed, {}};

@@ -58,6 +58,19 @@ Check read_output(const nlohmann::json& options, double sample_rate_hz, OutputOp
 Check read_queue_samples(const nlohmann::json& options, std::uint32_t fifo_samples,
                          std::size_t* out);
 
+/// Fault injection for tests ("inject": {...}, null driver): write number N (1-based, counted
+/// from activate) fails with kDeviceError (the block not output, once), and write number M
+/// sleeps stall_s seconds before it returns (the RT thread starved). 0 = never.
+struct InjectOptions {
+  std::uint64_t fail_write_at = 0;   ///< this write returns kDeviceError
+  std::uint64_t stall_write_at = 0;  ///< this write sleeps stall_s first
+  double stall_s = 0.0;              ///< (0, 60] s, required with stall_write_at
+};
+
+/// Reads the "inject" object (absent: no injection): fail_write_at and stall_write_at in
+/// [1, 2^53], stall_s in (0, 60] s and given exactly when stall_write_at is.
+Check read_inject(const nlohmann::json& options, InjectOptions* out);
+
 /// Checks a file path option: not empty, not a directory, and its directory exists.
 Check check_file_path(const std::string& field, const std::string& path);
 

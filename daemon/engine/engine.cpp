@@ -570,6 +570,10 @@ const DriverInfo& Engine::driver_info() const {
   return impl_->info;
 }
 
+std::string Engine::driver_error() const {
+  return impl_->driver.last_error();
+}
+
 const EngineSetup& Engine::setup() const {
   return impl_->setup;
 }

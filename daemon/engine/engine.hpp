@@ -102,6 +102,7 @@ class Engine {
   bool ready() const;
   const RtReport& rt_report() const;      ///< what start() found
   const DriverInfo& driver_info() const;  ///< the driver's declaration
+  std::string driver_error() const;       ///< the driver's last_error() (why kDriverError)
   const EngineSetup& setup() const;       ///< the fixed setup
 
   /// One RT event for the API thread's log.

@@ -68,6 +68,8 @@ void Monitor::drain() {
             "engine: fault latched: {} (period {}); outputs ramp to park, fault.reset "
             "clears it",
             engine::fault_text(e.fault), e.heartbeat);
+        if (e.fault == engine::Fault::kDriverError)
+          spdlog::error("engine: the driver says: {}", engine_.driver_error());
         break;
       case Kind::kFrameDone:
         spdlog::info("engine: frame {} done", e.frame);

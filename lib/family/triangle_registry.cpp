@@ -56,7 +56,6 @@ constexpr std::array kTriangleBacklashParams{
     kA, kBx, kBy,
     FamilyParam{"beta_deg", 65, 0, 90, kR, "slope β; γ from 2by/bx = tanβ + tanγ", true, true}};
 constexpr std::array kUniversalParams{kA, kBx, kBy, kBetaTo90, kGamma};
-constexpr std::array kGainParams{kA, kBx, kBy, kBeta, kGain};
 constexpr std::array kGainNoWhiskersParams{kA, kBx, kBy, kGain};
 constexpr std::array kAttenuationParams{kA, kBx, kBy, kBeta, kAttenuation};
 constexpr std::array kAttenuationNoWhiskersParams{kA, kBx, kBy, kAttenuation};

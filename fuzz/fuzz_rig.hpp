@@ -39,10 +39,14 @@ inline const std::string& scratch_dir() {
 }
 
 /// The embedded default config on the null driver, state in `state_dir`, no RT privileges.
+/// The embedded default is parsed once per process (a copy per rig).
 inline config::DaemonConfig rig_config(const std::string& state_dir) {
-  auto c = config::load("");
-  if (!c) harness_failure("embedded default config refused: " + c.error().message());
-  config::DaemonConfig cfg = c.value();
+  static const config::DaemonConfig embedded = [] {
+    auto c = config::load("");
+    if (!c) harness_failure("embedded default config refused: " + c.error().message());
+    return c.value();
+  }();
+  config::DaemonConfig cfg = embedded;
   cfg.driver = "null";
   cfg.state_dir = state_dir;
   cfg.setup.rt_priority = 0;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <variant>
 
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "harness.hpp"
 #include "model/composite.hpp"
 #include "model/loop.hpp"
+#include "schema/json_guard.hpp"
 #include "schema/loop_json.hpp"
 
 namespace {
@@ -50,13 +52,11 @@ void make_and_evaluate(const spmscan::LoopSpec& spec) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace spmscan;
-  nlohmann::json j;
-  try {  // what every caller does: a parse error is an answer, anything else escapes
-    j = nlohmann::json::parse(reinterpret_cast<const char*>(data),
-                              reinterpret_cast<const char*>(data) + size);
-  } catch (const nlohmann::json::parse_error&) {
-    return 0;
-  }
+  // The one parse every reader of loop objects uses (the CLI's --params, the daemon's lines):
+  // a refused text is an answer.
+  auto parsed = schema::parse_json(std::string_view(reinterpret_cast<const char*>(data), size));
+  if (!parsed) return 0;
+  const nlohmann::json& j = parsed.value();
   (void)loop_params_from_json(j, "/params/x");  // the daemon's plain-loop form
   auto spec = loop_spec_from_json(j);
   if (!spec) return 0;

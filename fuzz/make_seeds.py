@@ -7,6 +7,8 @@ import glob
 import json
 import math
 import os
+import struct
+import zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CORPUS = os.path.join(ROOT, "fuzz", "corpus")
@@ -268,3 +270,23 @@ put("fit_input", "underflow_cells.csv", "x,y\n1,1e-400\n2,4.9e-324\n3,2.22507385
 put("fit_input", "empty_file", "", True)
 put("fit_input", "truncated_row.csv", "x;y\n1;", True)
 print("loop objects from the gallery:", n)
+
+# ---- output_page: the persisted-output page (daemon/engine/output_page.cpp's Layout, version 1,
+# native little-endian; CRC-32 of the bytes before the crc field), padded to one 4096-byte page ----
+
+def page(seq, volts, state=0, fault=0, amp=0, parked=1, clean=0, pid=4242, magic=0x50474F53,
+         version=1, size=112):
+    head = struct.pack("<IHHQQ16sqQqq3d5B3x", magic, version, size, seq, pid, bytes(range(16)),
+                       1_700_000_000_000_000_000, 123456, 5_000_000_000, 1_700_000_001_000_000_000,
+                       *volts, state, fault, amp, parked, clean)
+    rec = head + struct.pack("<I4x", zlib.crc32(head))
+    assert len(rec) == 112
+    return rec + bytes(4096 - len(rec))
+
+
+put("output_page", "clean_idle_parked", page(2, (0.0, 0.0, 0.0), clean=1))
+put("output_page", "crashed_scanning", page(1000, (24.0, -117.0, 3.5), state=3, amp=1, parked=0))
+put("output_page", "crashed_fault_limit", page(8, (99999.0, -5.0, 0.0), state=7, fault=5, amp=1, parked=0))
+put("output_page", "torn_odd_sequence", page(7, (1.0, 2.0, 3.0), parked=0))
+put("output_page", "foreign_version", page(2, (0.0, 0.0, 0.0), version=2))
+put("output_page", "record_only", page(4, (-1.0, 1.0, 0.5), state=5, parked=0)[:112])

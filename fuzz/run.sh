@@ -3,10 +3,11 @@
 # given time on a scratch copy of its corpus; prints executions, crashes, leaks and exit status.
 # Usage: fuzz/run.sh [seconds-per-target] [target...]   (default: 60 s, every target)
 # Env: FUZZ_JOBS (parallel build jobs, default 2), FUZZ_OUT (scratch dir, default
-# build-fuzz/runs/<date>), FUZZ_MAX_LEN (libFuzzer -max_len, default 4096),
-# FUZZ_ARGS (more libFuzzer flags, e.g. -runs=1000000), FUZZ_PARALLEL (targets run at a time,
-# default 1). Exit status 0 only when every target ran with no crash, leak, timeout or failing
-# regression. The repository's corpora are only read.
+# build-fuzz/runs/<date>), FUZZ_MAX_LEN (libFuzzer -max_len, default 4096), FUZZ_ARGS (more
+# libFuzzer flags, e.g. -runs=1000000), FUZZ_PARALLEL (targets run at a time, default 1),
+# FUZZ_FORK (1, the default: -fork=1 -ignore_crashes, one run collects every crash; 0: a single
+# process, faster, stops at the first finding). Exit status 0 only when every target ran with no
+# crash, leak, timeout or failing regression. The repository's corpora are only read.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -75,14 +76,15 @@ run_target() {
     fi
   done
   # -fork with -ignore_crashes: a crash is recorded and fuzzing goes on, so that one run finds
-  # every crash it can, not just the first. -runs (in FUZZ_ARGS) is counted by the fork parent
+  # every crash it can, not just the first (each job is a fresh process: slower). -runs (in FUZZ_ARGS) is counted by the fork parent
   # over all its jobs.
   local t0 t1 status
   t0=$(date +%s)
   set +e
+  local fork=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  [ "${FUZZ_FORK:-1}" = 1 ] || fork=()
   "$bin" "$work/corpus" -max_total_time="$seconds" -detect_leaks=1 -timeout=10 \
-    -rss_limit_mb=4096 -max_len="${FUZZ_MAX_LEN:-4096}" -print_final_stats=1 \
-    -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+    -rss_limit_mb=4096 -max_len="${FUZZ_MAX_LEN:-4096}" -print_final_stats=1 "${fork[@]}" \
     -artifact_prefix="$work/artifacts/" ${FUZZ_ARGS:-} >"$work/fuzz.log" 2>&1
   status=$?
   set -e
@@ -100,6 +102,11 @@ run_target() {
     's/.*oom\/timeout\/crash: ([0-9]+)\/([0-9]+)\/([0-9]+).*/\1 \2 \3/p' <<<"$last") || true
   rate=?
   if [ -n "$execs" ] && [ -n "$secs" ] && [ "$secs" -gt 0 ]; then rate=$((execs / secs)); fi
+  # Without fork (FUZZ_FORK=0) the one process prints its final stats instead.
+  if grep -q '^stat::number_of_executed_units:' "$work/fuzz.log"; then
+    execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
+    rate=$(sed -nE 's/^stat::average_exec_per_sec: *([0-9]+).*/\1/p' "$work/fuzz.log" | tail -1)
+  fi
   crashes=$(find "$work/artifacts" -name 'crash-*' | wc -l)
   leaks=$(find "$work/artifacts" -name 'leak-*' | wc -l)
   timeouts=$(find "$work/artifacts" -name 'timeout-*' | wc -l)
@@ -109,8 +116,9 @@ run_target() {
   local found=$((crashes + leaks + timeouts + ooms))
   [ "$failed" -le "$found" ] || crashes=$((crashes + failed - found))
   local verdict=ok
+  # A run ends with the fork parent's "INFO: exiting: 0" or the single process's "Done N runs".
   if [ -z "$execs" ] || [ $((crashes + leaks + timeouts + ooms + reg_crashed)) -ne 0 ] ||
-     ! grep -q '^INFO: exiting: ' "$work/fuzz.log"; then
+     [ "$status" -ne 0 ] || ! grep -qE '^(INFO: exiting: |Done [0-9]+ runs)' "$work/fuzz.log"; then
     verdict=fail
   fi
   local crash_col=$crashes

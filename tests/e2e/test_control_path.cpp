@@ -54,7 +54,7 @@ TEST_F(ControlPathTest, EmergencyStopAnswersAndParksBeforeAHeavyRequestsReply) {
   EXPECT_EQ(parked["outputs"]["amplifier_enable"], false);
   // Ordering: the heavy request's reply has not come yet (it would be waiting in the socket).
   const auto early = heavy_.read_line(50ms);
-  EXPECT_FALSE(early) << "the heavy reply came before the emergency stop was parked: "
+  ASSERT_FALSE(early) << "the heavy reply came before the emergency stop was parked: "
                       << early.value_or("").substr(0, 200);
   // It still comes, in one batch reply.
   const auto late = heavy_.read_line(600s);

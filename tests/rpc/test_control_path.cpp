@@ -70,6 +70,12 @@ class ControlPath : public SocketTest {
     });
     ASSERT_EQ(listen_, "");
   }
+  /// Opens the latch first: on a server that ran work on its io thread (the defect these tests
+  /// catch) the teardown would otherwise wait for it forever.
+  void TearDown() override {
+    latch_.open();
+    SocketTest::TearDown();
+  }
   /// Polls `done` (on this thread) until it holds, for at most 10 s.
   template <class F>
   static bool soon(F done) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # daemon_bench.sh: spmscand on the null driver at 100 kHz — wake-up latency beside cyclictest,
-# output underruns, API round trips under 16 clients, RSS with and without mlockall — one JSON
+# output underruns, API round trips under 16 clients, emergency-stop latency beside a heavy
+# request, RSS with and without mlockall — one JSON
 # figure per line on stdout. Usage: bench/daemon_bench.sh [BUILD_DIR] (default build-bench).
 # DAEMON_BENCH_SECONDS (15) sets each latency run, DAEMON_BENCH_UNDERRUN_SECONDS (60) the
 # underrun run; the whole takes ≈ 2.5 minutes. Timings are reported, never asserted.
@@ -41,7 +42,8 @@ start_daemon() {
     \"engine\": {\"sample_rate_hz\": 100000, \"period_s\": $1, \"lead_periods\": $2,
                  \"rt_priority\": $priority, \"lock_memory\": $3},
     \"driver\": {\"name\": \"null\", \"options\": {}},
-    \"api\": {\"socket_path\": \"$sock\"}, \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
+    \"api\": {\"socket_path\": \"$sock\", \"max_line_bytes\": 8388608},
+    \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
   RUNTIME_DIRECTORY=$tmp/run STATE_DIRECTORY=$tmp/state \
     "$daemon" --config "$tmp/spmscand.json" 2>>"$tmp/daemon.log" &
   pid=$!
@@ -80,9 +82,11 @@ for hz in 1000 10000; do
     "$tmp/cyclictest-$hz.txt"
 done
 
-# API round trips with 16 clients while scanning, and the RSS without mlockall.
+# API round trips with 16 clients while scanning, and the RSS without mlockall; then the
+# emergency-stop latency beside another client's heavy request (a 200000-point model.fit).
 start_daemon 0.001 8 false
 "$client" rtt "$sock" 16 10
+"$client" estop "$sock" 5
 rss_unlocked=$(vmrss)
 stop_daemon
 

@@ -220,9 +220,16 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
   st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
   if (code == DriverCode::kUnderrun) account_lost(t1);
   r.driver_result(code, setup.lead_periods);
-  if (n > 0) {
+  // What the output holds from `now` on: the samples queued then plus the block (or, after an
+  // underrun, the block from t1). Judged from `now`, not from when write() returned, so that
+  // a write that returned late (a starved thread, a blocking device) cannot hide the samples
+  // the output lacked meanwhile.
+  if (code == DriverCode::kUnderrun) {
     written_at = t1;
-    queued_after = driver.queued_samples();
+    queued_after = static_cast<std::uint32_t>(n);
+  } else if (n > 0) {
+    written_at = now;
+    queued_after = queued + (code == DriverCode::kOk ? static_cast<std::uint32_t>(n) : 0);
   }
   st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
   st.state = r.state();

@@ -198,6 +198,9 @@ int refuse(int status, const std::string& text) {
 }  // namespace
 
 int run(int argc, char** argv) {
+  // A file beyond RLIMIT_FSIZE (systemd LimitFSIZE=) must fail the write (EFBIG, reported as
+  // save_error), not kill the daemon with the outputs live.
+  std::signal(SIGXFSZ, SIG_IGN);
   const Args args = parse_args(std::vector<std::string>(argv + 1, argv + argc));
   if (!args.error.empty()) {
     std::cerr << "spmscand: " << args.error << "\n" << usage();

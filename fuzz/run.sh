@@ -6,8 +6,9 @@
 # build-fuzz/runs/<date>), FUZZ_MAX_LEN (libFuzzer -max_len, default 4096), FUZZ_ARGS (more
 # libFuzzer flags, e.g. -runs=1000000), FUZZ_PARALLEL (targets run at a time, default 1),
 # FUZZ_FORK (1, the default: -fork=1 -ignore_crashes, one run collects every crash; 0: a single
-# process, faster, stops at the first finding). Exit status 0 only when every target ran with no
-# crash, leak, timeout or failing regression. The repository's corpora are only read.
+# process, faster, stops at the first finding), FUZZ_BUILD (0: use the targets already built).
+# Exit status 0 only when every target ran with no crash, leak, timeout or failing regression.
+# The repository's corpora are only read.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -35,7 +36,7 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # -O1 with line tables: the usual fuzzing build (quick to compile, stack traces with lines). Only
 # the fuzz targets and the libraries they link are built (no tests, no daemon binaries).
 mkdir -p "$build"
-if ! { cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=None \
+if [ "${FUZZ_BUILD:-1}" = 1 ] && ! { cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=None \
          -DCMAKE_CXX_FLAGS="-O1 -gline-tables-only" -DSPMSCAN_FUZZ=ON -DSPMSCAN_TESTS=OFF \
          -DCMAKE_CXX_COMPILER=clang++-14 "${launcher[@]}" &&
        cmake --build "$build" -j"${FUZZ_JOBS:-2}" --target fuzz_all; } >"$build/build.log" 2>&1; then

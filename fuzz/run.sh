@@ -112,6 +112,11 @@ run_target() {
   leaks=$(find "$work/artifacts" -name 'leak-*' | wc -l)
   timeouts=$(find "$work/artifacts" -name 'timeout-*' | wc -l)
   ooms=$(find "$work/artifacts" -name 'oom-*' | wc -l)
+  # A leak found at exit (no artifact) is in the log: the fork parent echoes each job's
+  # "ERROR:" lines, a single process prints its own.
+  local leak_reports
+  leak_reports=$(grep -c 'ERROR: LeakSanitizer' "$work/fuzz.log" || true)
+  [ "$leak_reports" -le "$leaks" ] || leaks=$leak_reports
   # A failing job that left no artifact (e.g. an abort outside an input) still counts.
   local failed=$(( ${line_crashes:-0} + ${line_timeouts:-0} + ${line_ooms:-0} ))
   local found=$((crashes + leaks + timeouts + ooms))

@@ -473,11 +473,12 @@ Counts run_property(std::uint64_t seed, int steps) {
   return n;
 }
 
-/// 10^5 steps over two seeds; SPMSCAN_SAFETY_STEPS overrides (e.g. a longer soak).
+/// The CI short form: 10^4 steps over two seeds (each setter's range check costs milliseconds).
+/// The long form, SPMSCAN_SAFETY_STEPS=100000 (or more), is the 10^5 steps.
 int steps_per_seed() {
   const char* e = std::getenv("SPMSCAN_SAFETY_STEPS");
   const long n = e ? std::strtol(e, nullptr, 10) : 0;
-  return n > 1 ? static_cast<int>(n / 2) : 50000;
+  return n > 1 ? static_cast<int>(n / 2) : 5000;
 }
 
 TEST(OutputSafety, RandomCommandsKeepEveryOutputInLimitsAndSlewAndParkAfterEveryFault) {

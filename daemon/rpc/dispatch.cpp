@@ -98,20 +98,27 @@ Plan Dispatcher::plan(const std::string& line) const {
   return plan;
 }
 
+bool admitted(const Call& c, const CallContext& ctx) {
+  return ctx.authenticated || c.method == kLoginMethod;
+}
+
+json auth_required(const Call& c) {
+  // Not executed, whatever it is: a TCP connection must log in first (docs/api.md).
+  if (c.notification) return nullptr;
+  return error_reply(
+      code::kAuthRequired,
+      "authentication required: call auth.login {\"token\": …} first on a TCP connection", c.id,
+      json{{"method", c.method}});
+}
+
 void gate(Plan& plan, const CallContext& ctx) {
   if (ctx.authenticated) return;
   std::vector<Call> allowed;
   for (Call& c : plan.calls) {
-    if (c.method == kLoginMethod) {
+    if (admitted(c, ctx)) {
       allowed.push_back(std::move(c));
-      continue;
-    }
-    // Not executed, whatever it is: a TCP connection must log in first (docs/api.md).
-    if (!c.notification) {
-      plan.replies[c.slot] = error_reply(
-          code::kAuthRequired,
-          "authentication required: call auth.login {\"token\": …} first on a TCP connection", c.id,
-          json{{"method", c.method}});
+    } else {
+      plan.replies[c.slot] = auth_required(c);
     }
   }
   plan.calls = std::move(allowed);
@@ -119,9 +126,8 @@ void gate(Plan& plan, const CallContext& ctx) {
 
 json Dispatcher::handle(const std::string& line, CallContext& ctx) const {
   Plan p = plan(line);
-  gate(p, ctx);
   for (const Call& c : p.calls)
-    p.replies[c.slot] = run_call(c, ctx);
+    p.replies[c.slot] = admitted(c, ctx) ? run_call(c, ctx) : auth_required(c);
   return plan_reply(p);
 }
 
@@ -143,11 +149,9 @@ void Dispatcher::plan_one(json& r, Plan& plan) const {
   const std::string& name = r["method"].get_ref<const std::string&>();
   const auto method = methods_.find(name);
   if (method == methods_.end()) {
-    if (!notification) {
-      plan.replies[slot] =
-          error_reply(code::kMethodNotFound, "/method \"" + name + "\" is not a method", id,
-                      json{{"method", name}});
-    }
+    // No handler: run_call answers "not a method" (after the login gate, which comes first).
+    plan.calls.push_back(
+        Call{nullptr, MethodClass::kControl, name, nullptr, id, notification, slot});
     return;
   }
   // The params move into the call (a fit's arrays can be megabytes).
@@ -157,6 +161,11 @@ void Dispatcher::plan_one(json& r, Plan& plan) const {
 }
 
 json run_call(const Call& c, CallContext& ctx) {
+  if (c.handler == nullptr) {
+    if (c.notification) return nullptr;
+    return error_reply(code::kMethodNotFound, "/method \"" + c.method + "\" is not a method", c.id,
+                       json{{"method", c.method}});
+  }
   try {
     json result = (*c.handler)(c.params, ctx);
     if (c.notification) return nullptr;

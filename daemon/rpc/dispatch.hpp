@@ -33,8 +33,13 @@ struct Plan {
 
 /// The reply to one call: result or error, null for a notification. Never throws.
 nlohmann::json run_call(const Call& call, CallContext& ctx);
-/// Refuses every call but auth.login of an unauthenticated caller (kAuthRequired, not run);
-/// the login state is the one the line found when it arrived.
+/// True when the caller may run `c`: logged in, or `c` is auth.login.
+bool admitted(const Call& c, const CallContext& ctx);
+/// The kAuthRequired reply of a call that was not admitted (null for a notification).
+nlohmann::json auth_required(const Call& c);
+/// Drops every call the caller may not run, answering each with auth_required(). The server
+/// runs a line's control calls in order first (so an auth.login before them admits them), then
+/// gates the line's work calls with the login state that left.
 void gate(Plan& plan, const CallContext& ctx);
 /// The reply of a plan whose calls have run: one object, a batch array, or null when none.
 nlohmann::json plan_reply(const Plan& plan);

@@ -103,14 +103,15 @@ struct Server::Impl : SessionHost {
       return;
     }
     auto plan = std::make_shared<Plan>(big ? Plan{} : dispatcher.plan(line));
-    gate(*plan, ctx);
+    for (const Call& c : plan->calls) {
+      if (c.method_class != MethodClass::kControl) continue;
+      // In order: an auth.login changes the session's own login state for the calls after it.
+      plan->replies[c.slot] = admitted(c, ctx) ? run_call(c, ctx) : auth_required(c);
+    }
+    gate(*plan, ctx);  // the work calls, with the login state the control calls left
     bool work = big;
     for (const Call& c : plan->calls) {
-      if (c.method_class == MethodClass::kControl) {
-        plan->replies[c.slot] = run_call(c, ctx);  // auth.login changes the session's own
-      } else {
-        work = true;
-      }
+      if (c.method_class != MethodClass::kControl) work = true;
     }
     if (!work) {
       reply(reply_line(*plan));

@@ -72,6 +72,8 @@ TEST(HostileConfig, TcpAddressMustBeAnAddressLiteral) {
     EXPECT_EQ(r.error().value, "\"" + bad + "\"");
     EXPECT_NE(r.error().allowed.find("an IPv4 or IPv6 address literal"), std::string::npos);
   }
+  // A non-loopback literal parses too, once allow_remote says it is meant (the access rule).
+  j["api"]["tcp"]["allow_remote"] = true;
   for (const std::string good : {"127.0.0.1", "::1", "0.0.0.0", "fe80::1"}) {
     j["api"]["tcp"]["address"] = good;
     auto r = config::parse(j.dump(), "test.json");

@@ -38,7 +38,8 @@ inline const std::string& scratch_dir() {
   return dir;
 }
 
-/// The embedded default config on the null driver, state in `state_dir`, no RT privileges.
+/// The embedded default config on the null driver, state in `state_dir`, no RT privileges, an
+/// 8-line default frame.
 /// The embedded default is parsed once per process (a copy per rig).
 inline config::DaemonConfig rig_config(const std::string& state_dir) {
   static const config::DaemonConfig embedded = [] {
@@ -51,6 +52,10 @@ inline config::DaemonConfig rig_config(const std::string& state_dir) {
   cfg.state_dir = state_dir;
   cfg.setup.rt_priority = 0;
   cfg.setup.lock_memory = false;
+  // A small default frame: a rig is built for every input that changed it, and its cost is the
+  // frame's range check (O(lines)); a request may still ask for any frame.
+  cfg.defaults.trajectory.frame.lines = 8;
+  cfg.defaults.trajectory.frame.pixels_per_line = 16;
   return cfg;
 }
 

@@ -290,3 +290,12 @@ put("output_page", "crashed_fault_limit", page(8, (99999.0, -5.0, 0.0), state=7,
 put("output_page", "torn_odd_sequence", page(7, (1.0, 2.0, 3.0), parked=0))
 put("output_page", "foreign_version", page(2, (0.0, 0.0, 0.0), version=2))
 put("output_page", "record_only", page(4, (-1.0, 1.0, 0.5), state=5, parked=0)[:112])
+# output_page regressions: pages with a valid CRC whose values must still be refused (never
+# trusted), and a record one byte short.
+put("output_page", "nan_volts_valid_crc", page(2, (float("nan"), 0.0, 0.0), parked=0), True)
+put("output_page", "inf_volts_valid_crc", page(2, (0.0, float("-inf"), 0.0), parked=0), True)
+put("output_page", "volts_1e300_valid_crc", page(2, (0.0, 0.0, 1e300), parked=0), True)
+put("output_page", "state_200_valid_crc", page(2, (1.0, 1.0, 1.0), state=200, parked=0), True)
+put("output_page", "fault_99_valid_crc", page(2, (1.0, 1.0, 1.0), state=7, fault=99), True)
+put("output_page", "flag_byte_2_valid_crc", page(2, (1.0, 1.0, 1.0), amp=2, parked=0), True)
+put("output_page", "record_one_byte_short", page(2, (1.0, 1.0, 1.0), parked=0)[:111], True)

@@ -62,6 +62,8 @@ TEST(FuzzReplay, Regressions) {
   auto files = files_in(fs::path(SPMSCAN_FUZZ_CORPUS) / "regressions");
   const auto generated = files_in(SPMSCAN_FUZZ_GENERATED);
   files.insert(files.end(), generated.begin(), generated.end());
-  if (files.empty()) GTEST_SKIP() << "this target has no regression inputs";
+  // Every target has regression inputs: none found means a wrong path, not a pass.
+  ASSERT_FALSE(files.empty()) << "no regression inputs in " << SPMSCAN_FUZZ_CORPUS
+                              << "/regressions nor " << SPMSCAN_FUZZ_GENERATED;
   EXPECT_EQ(replay(files), files.size());
 }

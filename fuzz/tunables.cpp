@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "fuzz_rig.hpp"
 
 namespace {
@@ -26,6 +28,10 @@ void write_file(const std::string& path, const std::uint8_t* data, std::size_t s
   ::close(fd);
 }
 
+// The sections api::initial_settings reads from the tunables.
+constexpr const char* kSections[] = {"profile", "model", "hce_enabled", "frame",
+                                     "mode",    "drift", "limits"};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -38,6 +44,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   write_file(persistence.path(), data, size);
   std::vector<std::string> warnings;
   const engine::Settings initial = api::initial_settings(cfg, persistence, &warnings);
+  // Nothing of the file was kept (unreadable, or no section the settings read): the settings
+  // are the config's defaults, from which an engine is made once per process (the first such
+  // input); only a file with a section the settings read makes one each time.
+  static bool defaults_checked = false;
+  const nlohmann::json& kept = persistence.tunables();
+  bool any = false;
+  for (const char* section : kSections)
+    any = any || (kept.is_object() && kept.contains(section));
+  if (!any) {
+    if (defaults_checked) return 0;
+    defaults_checked = true;
+  }
   // Whatever the file held, the daemon must start: with the tunables, or (as app.cpp does
   // when the engine refuses them) from the config's defaults.
   auto driver = make_driver(cfg.driver);

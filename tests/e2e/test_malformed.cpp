@@ -16,6 +16,9 @@
 
 #include "daemon_fixture.hpp"
 
+#include <chrono>
+#include <thread>
+
 namespace spmscan::e2e {
 namespace {
 
@@ -170,7 +173,13 @@ class MalformedTest : public DaemonTest {
     fs::remove_all(state_dir());
     fs::create_directory(state_dir());
     if (!start(quiet_config())) return false;
-    if (ok("scan.frame.set", {{"lines", 100}}).is_null()) return false;
+    const json set = ok("scan.frame.set", {{"lines", 100}});
+    if (set.is_null()) return false;
+    // The RT thread takes the new snapshot within a period or so: the baseline waits for it,
+    // so that status.get's settings_version is the accepted change's.
+    const json version = set.value("settings_version", json());
+    for (int i = 0; i < 200 && ok("status.get").value("settings_version", json()) != version; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (!fs::exists(state_dir() / "tunables.json")) {
       ADD_FAILURE() << "no tunables.json after an accepted change";
       return false;

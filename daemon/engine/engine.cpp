@@ -97,7 +97,9 @@ struct Engine::Impl {
   /// One RT period woken at `now` for `deadline` (ns): commands, render, write, status.
   /// Returns the periods missed (now − deadline ≥ one period), which the caller skips.
   std::int64_t period(std::int64_t now, std::int64_t deadline);
-  std::int64_t clock_now() const;  // CLOCK_MONOTONIC, or the simulated clock when offline
+  std::int64_t clock_now() const;
+  Result<bool> activate();  // the driver's activate() and a fresh report; the error names it  //
+                            // CLOCK_MONOTONIC, or the simulated clock when offline
   State effective_state(const Status& s) const;
   Result<bool> send(const Command& c, State expect);
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
@@ -331,15 +333,20 @@ const OutputPage& Engine::output_page() const {
   return impl_->page;
 }
 
+Result<bool> Engine::Impl::activate() {
+  const DriverCode c = driver.activate();
+  if (c != DriverCode::kOk) {
+    return ParamError{"driver", driver_code_text(c), "a driver that activates",
+                      driver.last_error()};
+  }
+  report = RtReport{};
+  return true;
+}
+
 Result<RtReport> Engine::start() {
   Impl& m = *impl_;
   if (m.running) return m.report;
-  const DriverCode c = m.driver.activate();
-  if (c != DriverCode::kOk) {
-    return ParamError{"driver", driver_code_text(c), "a driver that activates",
-                      m.driver.last_error()};
-  }
-  m.report = RtReport{};
+  if (auto a = m.activate(); !a) return a.error();
   if (m.setup.lock_memory) {
     m.locked = lock_memory(&m.report.memory_reason);
     m.report.memory_locked = m.locked;
@@ -370,12 +377,7 @@ Result<RtReport> Engine::start() {
 Result<RtReport> Engine::start_offline(std::int64_t clock_ns) {
   Impl& m = *impl_;
   if (m.running) return m.report;
-  const DriverCode c = m.driver.activate();
-  if (c != DriverCode::kOk) {
-    return ParamError{"driver", driver_code_text(c), "a driver that activates",
-                      m.driver.last_error()};
-  }
-  m.report = RtReport{};
+  if (auto a = m.activate(); !a) return a.error();
   m.report.sched_reason = "offline: no RT thread (Engine::start_offline)";
   m.report.memory_reason = m.report.sched_reason;
   m.offline = true;

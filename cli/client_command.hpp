@@ -19,11 +19,11 @@ inline constexpr int kExitInterrupted = 130;  ///< a wait ended by SIGINT/SIGTER
 
 /// The options every client subcommand takes.
 struct ClientOptions {
-  std::string socket;    ///< --socket / $SPMSCAN_SOCKET; default_socket_path() when empty
+  std::string socket;      ///< --socket / $SPMSCAN_SOCKET; default_socket_path() when empty
   std::string tcp;         ///< --tcp HOST:PORT / $SPMSCAN_TCP: TCP instead of the socket
   std::string token_file;  ///< --token-file / $SPMSCAN_TOKEN_FILE: the token auth.login sends
-  double timeout_s = 5;  ///< --timeout: the longest wait for a connect or a reply
-  bool json = false;     ///< --json: the raw result as JSON instead of aligned lines
+  double timeout_s = 5;    ///< --timeout: the longest wait for a connect or a reply
+  bool json = false;       ///< --json: the raw result as JSON instead of aligned lines
 };
 
 /// Where a client subcommand leaves its exit status, for main to return.

@@ -61,7 +61,9 @@ class Connection {
   /// True once SIGINT or SIGTERM arrived after catch_interrupts().
   bool interrupted() const;
 
-  const std::string& socket_path() const { return path_; }  ///< the path (or host:port) connected to
+  const std::string& socket_path() const {
+    return path_;
+  }  ///< the path (or host:port) connected to
 
  private:
   struct Impl;

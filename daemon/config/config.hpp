@@ -34,8 +34,8 @@ struct DaemonConfig {
   std::string data_dir;      ///< the only place client-named files live (default <state_dir>/data)
   std::string run_as_user;   ///< drop to this user once real time is acquired; empty: stay
   std::string run_as_group;  ///< with run_as_user: this group instead of the user's own
-  std::string log_level = "info";                ///< spdlog level name
-  std::string source;                            ///< the file read, or "(embedded default)"
+  std::string log_level = "info";  ///< spdlog level name
+  std::string source;              ///< the file read, or "(embedded default)"
 };
 
 /// The embedded default configuration (runs the sim driver), as JSON text.

@@ -50,7 +50,8 @@ class Session : public std::enable_shared_from_this<Session> {
   /// A session on an accepted socket; start() begins reading.
   /// A TCP session must log in (auth.login) before any other method runs.
   Session(Socket socket, std::uint64_t id, std::size_t max_line_bytes,
-          std::size_t send_queue_messages, SessionHost& host, Transport transport = Transport::kUnix);
+          std::size_t send_queue_messages, SessionHost& host,
+          Transport transport = Transport::kUnix);
 
   void start();  ///< starts the read loop
   /// Queues one line (the newline is added); drops the client when the queue is full.

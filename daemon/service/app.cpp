@@ -105,8 +105,9 @@ class Daemon {
   /// Registers the methods, listens, starts the engine, drops to `identity` when given, and
   /// serves until stopped.
   int run(const std::optional<Identity>& identity) {
-    if (auto r = api::DataDir(cfg_.data_dir).create(identity ? identity->uid : uid_t(-1),
-                                                    identity ? identity->gid : gid_t(-1));
+    if (auto r =
+            api::DataDir(cfg_.data_dir)
+                .create(identity ? identity->uid : uid_t(-1), identity ? identity->gid : gid_t(-1));
         !r) {
       spdlog::error("data_dir: {}", r.error().message());
       return exit_code::kFailure;
@@ -122,9 +123,10 @@ class Daemon {
                      ? " and tcp " + cfg_.api.tcp_address + ":" + std::to_string(cfg_.api.tcp_port)
                      : std::string());
     if (cfg_.api.tcp_enabled && !rpc::is_loopback_address(cfg_.api.tcp_address)) {
-      spdlog::warn("api: tcp {} is not a loopback address: reachable from the network "
-                   "(api.tcp.allow_remote is true; auth.login with the token is required)",
-                   cfg_.api.tcp_address);
+      spdlog::warn(
+          "api: tcp {} is not a loopback address: reachable from the network "
+          "(api.tcp.allow_remote is true; auth.login with the token is required)",
+          cfg_.api.tcp_address);
     }
     auto rt = start_engine(engine_);
     if (!rt) {

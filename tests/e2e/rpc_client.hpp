@@ -1,4 +1,5 @@
-// rpc_client.hpp: a small blocking JSON-RPC 2.0 line client (Unix socket or TCP), for the e2e tests.
+// rpc_client.hpp: a small blocking JSON-RPC 2.0 line client (Unix socket or TCP), for the e2e
+// tests.
 #pragma once
 
 #include <arpa/inet.h>

@@ -11,6 +11,7 @@
 
 #include "api/persistence.hpp"
 #include "config/config.hpp"
+#include "temp_dir.hpp"
 
 namespace spmscan {
 namespace {
@@ -86,25 +87,11 @@ TEST(HostileConfig, ShippedConfigFitsTheDepthLimit) {
   EXPECT_TRUE(config::parse(config::embedded_default(), "(embedded default)").ok());
 }
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/spmscan-hostile-XXXXXX";
-    path_ = ::mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
+// One temp dir per test, with the prefix of this file's tests.
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("hostile") {}
 };
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 TEST(HostileTunables, EachBadFileIsSetAsideWithAWarning) {
   for (const Hostile& h : hostile_texts()) {

@@ -11,6 +11,7 @@
 #include "api/methods.hpp"
 #include "api/persistence.hpp"
 #include "config/config.hpp"
+#include "temp_dir.hpp"
 
 namespace spmscan::api {
 namespace {
@@ -18,26 +19,11 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// A fresh directory under the system's temp dir, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/spmscan-persist-XXXXXX";
-    path_ = ::mkdtemp(tmpl);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
+// One temp dir per test, with the prefix of this file's tests.
+struct TempDir : test::TempDir {
+  TempDir() : test::TempDir("persist") {}
 };
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 config::DaemonConfig default_config(const std::string& state_dir) {
   auto c = config::load("");

@@ -14,7 +14,7 @@ target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_sca
 # The engine's pipeline offline (bench_engine) and the running daemon's figures (bench_daemon,
 # driven by daemon_bench.sh).
 add_executable(bench_engine bench_engine.cpp bench_report.cpp)
-target_link_libraries(bench_engine PRIVATE spmscan_service benchmark::benchmark)
+target_link_libraries(bench_engine PRIVATE spmscan_api benchmark::benchmark)
 add_executable(bench_daemon bench_daemon.cpp)
 target_include_directories(bench_daemon PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/daemon)
 target_link_libraries(bench_daemon PRIVATE spmscan_scan nlohmann_json::nlohmann_json Threads::Threads)

@@ -23,16 +23,26 @@ spmscan_daemon_lib(spmscan_rpc FOLDERS rpc
                    LINK spmscan_model spmscan_schema Boost::headers nlohmann_json::nlohmann_json
                         Threads::Threads)
 
-# spmscan_service: config, persistence and the API methods on the engine.
-spmscan_daemon_lib(spmscan_service FOLDERS config api
-                   LINK spmscan_engine spmscan_rpc spmscan_schema spmscan_fit)
+# spmscan_codec: the JSON codec of the settings (field reader with JSON paths, section forms),
+# below both the config and the API.
+spmscan_daemon_lib(spmscan_codec FOLDERS codec
+                   LINK spmscan_engine spmscan_schema nlohmann_json::nlohmann_json)
 
-# spmscan_shell: the service shell (signals, systemd notify, logging, the app that wires it).
-spmscan_daemon_lib(spmscan_shell FOLDERS service
-                   LINK spmscan_service spdlog::spdlog PkgConfig::SYSTEMD)
-target_compile_definitions(spmscan_shell PRIVATE SPMSCAN_VERSION="${PROJECT_VERSION}")
+# spmscan_config: the configuration file (parsed, validated, embedded default).
+spmscan_daemon_lib(spmscan_config FOLDERS config
+                   LINK spmscan_codec spmscan_rpc spmscan_drivers spmscan_schema)
+
+# spmscan_api: persistence and the API methods on the engine.
+spmscan_daemon_lib(spmscan_api FOLDERS api
+                   LINK spmscan_config spmscan_codec spmscan_engine spmscan_rpc spmscan_schema
+                        spmscan_fit)
+
+# spmscan_service: the service shell (signals, systemd notify, logging, the app that wires it).
+spmscan_daemon_lib(spmscan_service FOLDERS service
+                   LINK spmscan_api spdlog::spdlog PkgConfig::SYSTEMD)
+target_compile_definitions(spmscan_service PRIVATE SPMSCAN_VERSION="${PROJECT_VERSION}")
 
 # spmscand: the system service.
 add_executable(spmscand main.cpp)
-target_link_libraries(spmscand PRIVATE spmscan_shell)
+target_link_libraries(spmscand PRIVATE spmscan_service)
 install(TARGETS spmscand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -13,7 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 #include "framing.hpp"
 #include "fuzz_rig.hpp"
 #include "rpc/dispatch.hpp"

@@ -21,7 +21,7 @@ function(spmscan_fuzz_sources target sources_var libs_var)
   elseif(target STREQUAL "output_page")
     set(libs spmscan_engine)
   else()  # request, config, tunables: the daemon's service layer
-    set(libs spmscan_service)
+    set(libs spmscan_api)
   endif()
   set(${sources_var} ${sources} PARENT_SCOPE)
   set(${libs_var} ${libs} PARENT_SCOPE)

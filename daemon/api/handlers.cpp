@@ -1,7 +1,7 @@
 // handlers.cpp: error mapping of the methods and the apply-then-persist step every change takes.
 #include "api/handlers.hpp"
 
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 
 #include <utility>
 

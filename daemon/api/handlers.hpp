@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/methods.hpp"
-#include "config/fields.hpp"
+#include "codec/fields.hpp"
 
 namespace spmscan::api {
 

@@ -4,7 +4,7 @@
 #include <functional>
 
 #include "api/handlers.hpp"
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 
 namespace spmscan::api {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "api/handlers.hpp"
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 #include "fit/fit.hpp"
 #include "schema/loop_json.hpp"
 

@@ -2,7 +2,7 @@
 #include <numbers>
 
 #include "api/handlers.hpp"
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 
 namespace spmscan::api {
 

@@ -1,6 +1,6 @@
 // state_methods.cpp: drift.*, limits.*, state.reset, fault.reset and emergency_stop.
 #include "api/handlers.hpp"
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 
 namespace spmscan::api {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "api/settings_json.hpp"
-#include "config/fields.hpp"
+#include "codec/fields.hpp"
+#include "codec/settings_json.hpp"
 #include "drivers/driver.hpp"
 #include "rpc/auth.hpp"
 #include "rpc/tcp_address.hpp"

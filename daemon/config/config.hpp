@@ -6,18 +6,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "codec/model_profile.hpp"
 #include "engine/settings.hpp"
 #include "model/result.hpp"
 #include "rpc/server.hpp"
 
 namespace spmscan::config {
-
-/// A named model: the two axis loops and the HCE options of one scanner or temperature.
-struct ModelProfile {
-  std::array<LoopParams, 2> loops{};  ///< X, Y
-  HceOptions hce{};                   ///< minor-loop split exponent
-  std::string description;            ///< free text ("scanner S/N 1234 at 295 K")
-};
 
 /// The whole configuration after validation.
 struct DaemonConfig {

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 #include "model/loop.hpp"
 #include "rpc/server.hpp"
 #include "service_rig.hpp"

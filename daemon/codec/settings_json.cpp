@@ -1,12 +1,12 @@
 // settings_json.cpp: the JSON forms of the tunable sections, read with JSON-path errors.
-#include "api/settings_json.hpp"
+#include "codec/settings_json.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
 
-#include "config/fields.hpp"
+#include "codec/fields.hpp"
 #include "hce/axis.hpp"
 #include "model/loop.hpp"
 #include "model/param_check.hpp"

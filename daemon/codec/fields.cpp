@@ -1,5 +1,5 @@
 // fields.cpp: typed, range-checked reads of JSON object members with JSON-path errors.
-#include "config/fields.hpp"
+#include "codec/fields.hpp"
 
 #include <cmath>
 #include <limits>

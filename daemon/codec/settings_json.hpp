@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/config.hpp"
+#include "codec/model_profile.hpp"
 #include "engine/settings.hpp"
 
 namespace spmscan::api {

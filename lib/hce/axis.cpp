@@ -27,7 +27,7 @@ Result<bool> check_options(const HceOptions& options) {
 }  // namespace
 
 HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt)
-    : inverse_(inv), memory_(mem), options_(opt) {
+    : detail::HceAxisState{inv, mem, opt} {
   // The lower saturation point ends the descending branch; in closed form both branches meet
   // there (and the ascending one has always been asked).
   x_unit_lo_ = inverse_.drive_unit(-1.0, inverse_.tabulated() ? -1.0 : 1.0);
@@ -77,10 +77,20 @@ Result<HceAxis> HceAxis::make(const FamilyCurve& c, const HceOptions& options) {
   if (const Loop* loop = c.smooth_loop()) return make(*loop, options);
   auto table = BranchTable::make(c);
   if (!table) return table.error();
-  const HceInverse h = HceInverse::from_table(table.value());
+  auto owned = std::make_shared<const BranchTable>(table.value());
+  const HceInverse h = HceInverse::from_table(*owned);
   const TurningPoint lower{h.saturation_drive(-1.0), h.y0() - h.by()};
   const TurningPoint upper{h.saturation_drive(1.0), h.y0() + h.by()};
-  return HceAxis(h, TurningPointMemory(lower, upper), options);
+  HceAxis axis(h, TurningPointMemory(lower, upper), options);
+  axis.table_ = std::move(owned);
+  return axis;
+}
+
+void HceAxis::copy_rt(const HceAxis& src, BranchTable* table_storage) {
+  static_cast<detail::HceAxisState&>(*this) = src;
+  if (!inverse_.tabulated()) return;
+  *table_storage = src.inverse_.table();
+  inverse_.view_table(table_storage);
 }
 
 void HceAxis::reset(double at) {

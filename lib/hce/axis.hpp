@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 
 #include "family/family.hpp"
@@ -38,6 +39,30 @@ struct HceOptions {
   MinorLoopLaw minor_loops = MinorLoopLaw::kScaled;
 };
 
+namespace detail {
+
+/// Affine map of the current branch onto the major one: s = s_off + s_gain·y and
+/// x = x_off + kx·X(s), refreshed whenever the memory's branch changes.
+struct HceBranchMap {
+  double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0, w = 1;
+};
+
+/// Everything of an HceAxis but the ownership of its branch table: trivially copyable, so
+/// that the RT thread copies it without touching a reference count (HceAxis::copy_rt).
+struct HceAxisState {
+  HceInverse inverse_;
+  TurningPointMemory memory_;
+  HceOptions options_;
+  HceBranchMap map_{};
+  std::uint64_t map_version_ = ~0ull;
+  double x_unit_lo_ = 0, x_unit_hi_ = 0;  // unit drives at the lower, upper saturation points
+  double s_prev_ = -1.0;
+  HceBranchMap map_prev_{};
+  double drive_min_ = 0, drive_max_ = 0;
+};
+
+}  // namespace detail
+
 /// Desired displacement → drive voltage for one axis, following the motion's history: each
 /// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at
 /// a saturation point (compulsory correction, 1995 end of §III) — call reset() after driving
@@ -46,7 +71,12 @@ struct HceOptions {
 /// closes on as the major branch of its direction scaled between the saturation drives; where
 /// the major branches begin apart (a backlash's dead band) the drive jumps that gap, scaled, at
 /// the reversal.
-class HceAxis {
+///
+/// Storage: a closed-form axis is 1.5 KiB (mostly the turning-point stack). A tabulated one
+/// (make(FamilyCurve)) keeps its BranchTable (20 KiB) on the heap, shared by its copies; copying
+/// such an axis counts a reference, so the RT thread uses copy_rt() into a table it preallocated
+/// instead.
+class HceAxis : private detail::HceAxisState {
  public:
   /// The HCE of a loop; fails for loops it cannot invert in closed form (y not harmonic) and for
   /// Crescent loops (even n), whose branches are not one-to-one in x.
@@ -55,6 +85,12 @@ class HceAxis {
   /// loop by the closed form (bit-identical to make(Loop)), any other by a BranchTable
   /// (refused, saying where, when its branches are not one-to-one).
   static Result<HceAxis> make(const FamilyCurve& c, const HceOptions& options = {});
+
+  /// Becomes a copy of src without allocating, freeing or counting a reference (the RT thread's
+  /// copy): a tabulated src's table is copied into *table_storage, which this axis then views
+  /// and which must outlive its use (nullptr will do for a closed-form src). The table this axis
+  /// owned before, if any, stays owned (released when this axis is destroyed or assigned).
+  void copy_rt(const HceAxis& src, BranchTable* table_storage);
 
   /// Re-initializes the memory at the saturation point `at` (−1 lower, +1 upper).
   void reset(double at);
@@ -83,24 +119,12 @@ class HceAxis {
   double drive_max() const { return drive_max_; }  ///< see drive_min()
 
  private:
+  using Map = detail::HceBranchMap;
   HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt);
-  // Affine map of the current branch onto the major one: s = s_off + s_gain·y and
-  // x = x_off + kx·X(s), refreshed whenever the memory's branch changes.
-  struct Map {
-    double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0, w = 1;
-  };
   void refresh_map();
   const Map& step(double y, double* s_out);
 
-  HceInverse inverse_;
-  TurningPointMemory memory_;
-  HceOptions options_;
-  Map map_{};
-  std::uint64_t map_version_ = ~0ull;
-  double x_unit_lo_ = 0, x_unit_hi_ = 0;  // unit drives at the lower, upper saturation points
-  double s_prev_ = -1.0;
-  Map map_prev_{};
-  double drive_min_ = 0, drive_max_ = 0;
+  std::shared_ptr<const BranchTable> table_;  // what inverse_ views (tabulated, not RT copies)
 };
 
 }  // namespace spmscan

@@ -57,10 +57,15 @@ Result<HceInverse> HceInverse::make(const Loop& loop) {
   return h;
 }
 
+const BranchTable& HceInverse::empty_table() {
+  static const BranchTable empty;
+  return empty;
+}
+
 HceInverse HceInverse::from_table(const BranchTable& table) {
   HceInverse h;
   h.tabulated_ = true;
-  h.table_ = table;
+  h.table_ = &table;
   h.y0_ = 0.5 * (table.y_max() + table.y_min());
   h.by_ = 0.5 * (table.y_max() - table.y_min());
   h.inv_by_ = 1.0 / h.by_;

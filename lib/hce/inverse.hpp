@@ -34,15 +34,19 @@ class HceInverse {
   /// not one-to-one in σ (Bat loops, |y|, a tilt strong enough to fold y over).
   static Result<HceInverse> make(const Loop& loop);
   /// The inverse by a branch table: s = (y − y0)/by over the table's range, x0 = 0 (the table
-  /// holds the drives themselves).
+  /// holds the drives themselves). The inverse views `table`, which must outlive it (HceAxis
+  /// owns the table of its inverse); the closed form carries none.
   static HceInverse from_table(const BranchTable& table);
+  /// Views `table` instead: a copy of this inverse's table (same contents), e.g. one in storage
+  /// preallocated for the RT thread. Tabulated inverses only.
+  void view_table(const BranchTable* table) { table_ = table; }
 
   /// True for the fast path (y harmonic), false when σ is root-solved or tabulated.
   bool closed_form() const { return !slow_ && !tabulated_; }
   /// True in table mode.
   bool tabulated() const { return tabulated_; }
-  /// The branch table (empty unless tabulated()).
-  const BranchTable& table() const { return table_; }
+  /// The branch table (an empty one unless tabulated()).
+  const BranchTable& table() const { return table_ ? *table_ : empty_table(); }
 
   /// σ for the normalized output s = (y − y0)/by ∈ [−1, 1] (s itself on the fast path; closed
   /// form only).
@@ -105,7 +109,7 @@ class HceInverse {
   double solve_sigma(double s) const;
   double table_unit(double s, double dir, double w) const {
     s = s < -1.0 ? -1.0 : (s > 1.0 ? 1.0 : s);
-    const double xa = table_.ascending(s), xd = table_.descending(s);
+    const double xa = table_->ascending(s), xd = table_->descending(s);
     const double unsplit = 0.5 * (xa + xd), split = 0.5 * (xa - xd);
     const double chord = 0.5 * (1.0 - s) * split_lo_ + 0.5 * (1.0 + s) * split_hi_;
     return unsplit + dir * (w * split + (1.0 - w) * chord);
@@ -119,7 +123,8 @@ class HceInverse {
   double by_ = 1, inv_by_ = 1, x0_ = 0, y0_ = 0;
   int m_ = 1, n_ = 1;
   bool tabulated_ = false;
-  BranchTable table_{};
+  const BranchTable* table_ = nullptr;  // viewed, not owned (table mode only)
+  static const BranchTable& empty_table();
 };
 
 }  // namespace spmscan

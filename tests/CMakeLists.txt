@@ -16,6 +16,10 @@ function(spmscan_test_suite folder)
   endif()
 endfunction()
 
+# The counting operator new/delete of the tests' allocation checks (tests/common/alloc_counter.hpp).
+add_library(spmscan_test_alloc OBJECT common/alloc_counter.cpp)
+target_include_directories(spmscan_test_alloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 spmscan_test_suite(family spmscan_family spmscan_schema)
 spmscan_test_suite(hce spmscan_hce)
 spmscan_test_suite(sim spmscan_sim)
@@ -38,6 +42,10 @@ spmscan_test_suite(engine spmscan_engine)
 spmscan_test_suite(rpc spmscan_rpc)
 spmscan_test_suite(service spmscan_service)
 spmscan_test_suite(service_shell spmscan_shell)
+
+foreach(suite test_sim test_drivers test_engine)
+  target_link_libraries(${suite} PRIVATE spmscan_test_alloc)
+endforeach()
 
 add_subdirectory(e2e)
 add_subdirectory(fuzz_replay)

@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "alloc_counter.hpp"
 #include "blocks.hpp"
+#include "common/alloc_counter.hpp"
 #include "drivers/driver.hpp"
 
 namespace spmscan {

@@ -2,59 +2,14 @@
 // a scan with window changes, HCE toggling, pause/resume, a move, an emergency stop and reset.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include <stdlib.h>
 
 #include <filesystem>
 
+#include "common/alloc_counter.hpp"
 #include "engine/output_page.hpp"
 #include "engine/rt_thread.hpp"
 #include "engine_fixture.hpp"
-
-namespace {
-
-thread_local bool t_counting = false;
-std::atomic<long> g_rt_allocations{0};
-
-void* counted_alloc(std::size_t n) {
-  if (t_counting) g_rt_allocations.fetch_add(1);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-
-void counted_free(void* p) {
-  if (p && t_counting) g_rt_allocations.fetch_add(1);
-  std::free(p);
-}
-
-}  // namespace
-
-// The test binary's global allocation functions: they count only in the RT thread.
-void* operator new(std::size_t n) {
-  return counted_alloc(n);
-}
-void* operator new[](std::size_t n) {
-  return counted_alloc(n);
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (t_counting) g_rt_allocations.fetch_add(1);
-  return std::malloc(n ? n : 1);
-}
-void operator delete(void* p) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p) noexcept {
-  counted_free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  counted_free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  counted_free(p);
-}
 
 namespace spmscan::engine_test {
 namespace {
@@ -68,16 +23,18 @@ struct ClearHook {
 
 TEST(RtAllocations, NoneInTheRtThreadAcrossAFullSession) {
   ClearHook clear;
-  engine::set_rt_thread_hook([] { t_counting = true; });
-  g_rt_allocations.store(0);
+  engine::set_rt_thread_hook([] { test::watch_this_thread(); });
+  test::reset_watched();
   Rig rig;
   ASSERT_TRUE(rig.engine->scan_start().ok());
   ASSERT_TRUE(rig.wait_state(State::kScanning));
   // A sanity check that the counter sees this thread's allocations when asked to.
-  t_counting = true;
-  delete new int(1);
-  t_counting = false;
-  EXPECT_EQ(g_rt_allocations.exchange(0), 2);
+  test::watch_this_thread();
+  int* volatile probe = new int(1);  // volatile: the new/delete pair may not be elided
+  delete probe;
+  test::watch_this_thread(false);
+  EXPECT_EQ(test::watched_calls(), 2u);
+  test::reset_watched();
 
   engine::Settings s = rig.engine->settings();
   s.window.centre_x_nm = 300.0;
@@ -121,7 +78,7 @@ TEST(RtAllocations, NoneInTheRtThreadAcrossAFullSession) {
     ++events;
   EXPECT_GT(events, 10);
   EXPECT_EQ(rig.engine->status().fault, engine::Fault::kNone);
-  EXPECT_EQ(g_rt_allocations.load(), 0);
+  EXPECT_EQ(test::watched_calls(), 0u);
 }
 
 // The output page's RT write (every period): plain stores, nothing allocated or freed.
@@ -134,15 +91,15 @@ TEST(RtAllocations, NoneInTheOutputPageWrite) {
     ASSERT_TRUE(page.mapped()) << page.error();
     Status st;
     page.begin(st);
-    g_rt_allocations.store(0);
-    t_counting = true;
+    test::reset_watched();
+    test::watch_this_thread();
     for (int k = 0; k < 10000; ++k) {
       st.heartbeat = static_cast<std::uint64_t>(k);
       st.output_V = {0.001 * k, -0.002 * k, 0.0};
       page.store(st);
     }
-    t_counting = false;
-    EXPECT_EQ(g_rt_allocations.load(), 0);
+    test::watch_this_thread(false);
+    EXPECT_EQ(test::watched_calls(), 0u);
     const auto again = engine::OutputPage::open((dir / "outputs.page").string());
     ASSERT_TRUE(again.previous().ok()) << again.previous().error().message;
     EXPECT_EQ(again.previous().value().heartbeat, 9999u);
@@ -156,8 +113,8 @@ TEST(RtAllocations, NoneInTheRtThreadWithTheOutputPage) {
   char tmpl[] = "/tmp/spmscan-page-XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);
   const std::filesystem::path dir = tmpl;
-  engine::set_rt_thread_hook([] { t_counting = true; });
-  g_rt_allocations.store(0);
+  engine::set_rt_thread_hook([] { test::watch_this_thread(); });
+  test::reset_watched();
   {
     engine::EngineSetup setup = quick_setup();
     setup.output_page_path = (dir / "outputs.page").string();
@@ -170,7 +127,7 @@ TEST(RtAllocations, NoneInTheRtThreadWithTheOutputPage) {
     ASSERT_TRUE(rig.wait([](const Status& st) { return st.state == State::kFault && st.parked; }));
     rig.engine->shutdown();
   }
-  EXPECT_EQ(g_rt_allocations.load(), 0);
+  EXPECT_EQ(test::watched_calls(), 0u);
   const auto page = engine::OutputPage::open((dir / "outputs.page").string());
   ASSERT_TRUE(page.previous().ok()) << page.previous().error().message;
   EXPECT_TRUE(page.previous().value().clean);

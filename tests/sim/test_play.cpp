@@ -5,12 +5,9 @@
 #include <cmath>
 #include <vector>
 
+#include "common/alloc_counter.hpp"
 #include "sim/piezo.hpp"
 #include "sim/play.hpp"
-
-namespace spmscan::test {
-long allocation_count();  // alloc_count.cpp: allocations of the test binary so far
-}  // namespace spmscan::test
 
 namespace spmscan {
 namespace {
@@ -216,13 +213,13 @@ TEST(PlayBank, SteppingNeverAllocates) {
   std::vector<double> v(5000), t(v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
     v[i] = 290.0 * std::exp(-1e-4 * i) * std::sin(0.01 * i);
-  const long before = test::allocation_count();
+  const std::uint64_t before = test::total_allocations();
   s.step_block(v, t);
   for (double x : v)
     s.step(x);
   s.reset(0);
   s.step(NAN);
-  EXPECT_EQ(test::allocation_count(), before);
+  EXPECT_EQ(test::total_allocations(), before);
   EXPECT_TRUE(std::isfinite(s.true_displacement()));
 }
 

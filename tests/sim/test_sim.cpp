@@ -5,12 +5,9 @@
 #include <numbers>
 #include <vector>
 
+#include "common/alloc_counter.hpp"
 #include "model/loop.hpp"
 #include "sim/piezo.hpp"
-
-namespace spmscan::test {
-long allocation_count();  // alloc_count.cpp: allocations of the test binary so far
-}  // namespace spmscan::test
 
 namespace spmscan {
 namespace {
@@ -241,14 +238,14 @@ TEST(SimPiezo, SteppingNeverAllocates) {
   std::vector<double> v(20000), t(v.size()), y(v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
     v[i] = 290.0 * std::exp(-1e-4 * i) * std::sin(0.01 * i);  // decaying: deep nesting
-  const long before = test::allocation_count();
+  const std::uint64_t before = test::total_allocations();
   s.step_block(v, t, y);
   for (double x : v)
     s.step(x);
   const auto merges = s.hysteresis().merges();
   s.reset(0);
   s.step(NAN);
-  const long after = test::allocation_count();
+  const std::uint64_t after = test::total_allocations();
   EXPECT_EQ(after, before);
   EXPECT_GT(merges, 0u);
   EXPECT_TRUE(std::isfinite(s.true_displacement()));

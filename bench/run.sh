@@ -13,6 +13,8 @@ cmake --build build-bench -j"$(nproc)" --target bench_model bench_hce_family ben
 cmake --build build-bench -j"$(nproc)" --target spmscand bench_engine bench_daemon >&2
 ./build-bench/bench/bench_engine --benchmark_min_time=0.05
 bash bench/daemon_bench.sh build-bench
+# Underruns with the default config while stress-ng loads every core: 5 × 60 s per lead (≥ 12 min).
+bash bench/underrun.sh build-bench
 # Load: 64 clients flooding status.get and a stalled subscriber at 100 kHz on the sim driver (≈ 1 min).
 cmake --build build-bench -j"$(nproc)" --target load_client >&2
 bash bench/load.sh build-bench

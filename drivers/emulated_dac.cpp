@@ -21,7 +21,9 @@ Result<DriverInfo> EmulatedDac::configure(const nlohmann::json& options, double 
   options_ = shared;
   clock_.configure(sample_rate_hz, shared.fifo_samples);
   configured_ = true;
-  return driver_options::info(name_, shared, has_true_position_);
+  DriverInfo info = driver_options::info(name_, shared, has_true_position_);
+  declare(&info);
+  return info;
 }
 
 DriverCode EmulatedDac::activate() {

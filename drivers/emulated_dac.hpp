@@ -55,6 +55,9 @@ class EmulatedDac : public Driver {
   virtual DriverCode close(std::string* error) = 0;
   /// The device's latched error text (non-RT), empty when none.
   virtual std::string device_error() const { return {}; }
+  /// Adds what the derived driver declares beyond the shared options (inputs, a sensor,
+  /// read-back) to the DriverInfo configure() returns; called after configure_device().
+  virtual void declare(DriverInfo* info) const { (void)info; }
 
  private:
   std::string name_;

@@ -1,5 +1,8 @@
-// sim_driver.cpp: the sim driver's options, its piezo axes and the record of their true motion.
+// sim_driver.cpp: the sim driver's options, its piezo axes, their sensor, injected faults and the
+// record of their true motion.
 #include "drivers/sim_driver.hpp"
+
+#include <algorithm>
 
 namespace spmscan {
 namespace {
@@ -37,7 +40,8 @@ driver_options::Check read_relays(const nlohmann::json& piezo, RelayConfig* c) {
 
 }  // namespace
 
-SimDriver::SimDriver() : EmulatedDac("sim", {"record_path", "queue_samples", "piezo"}, true) {}
+SimDriver::SimDriver()
+    : EmulatedDac("sim", {"record_path", "queue_samples", "piezo", "sensor", "inject"}, true) {}
 
 driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
                                                   const driver_options::OutputOptions& shared,
@@ -50,6 +54,11 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
       return e;
   std::size_t queue = 0;
   if (auto e = driver_options::read_queue_samples(options, shared.fifo_samples, &queue)) return e;
+
+  SensorOptions sensor;
+  if (auto e = read_sensor(options, &sensor)) return e;
+  FaultInjectOptions inject;
+  if (auto e = read_fault_inject(options, &inject)) return e;
 
   const nlohmann::json& piezo = member(options, "piezo");
   static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics", "play", "relays"};
@@ -80,6 +89,12 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   x_.emplace(std::move(x.value()));
   true_x_.assign(shared.fifo_samples, 0.0);
   true_y_.assign(shared.fifo_samples, 0.0);
+  for (auto& h : hold_)
+    h.assign(shared.fifo_samples, 0.0);
+  sensor_options_ = sensor;
+  sensor_ = {PositionSensor(sensor, 0, sample_rate_hz), PositionSensor(sensor, 1, sample_rate_hz)};
+  inject_ = inject;
+  inputs_.configure(2 * static_cast<std::size_t>(shared.fifo_samples), 2);
   record_path_ = record_path;
   queue_ = record_path.empty() ? nullptr : std::make_unique<IoQueue>(queue);
   return std::nullopt;
@@ -94,9 +109,27 @@ DriverCode SimDriver::open(std::string* error) {
   }
   x_->reset_at(assumed_[0]);
   y_->reset_at(assumed_[1]);
+  held_ = assumed_;
   assumed_ = {};
-  position_.store({x_->true_displacement(), y_->true_displacement()});
+  const Position p{x_->true_displacement(), y_->true_displacement()};
+  position_.store(p);
+  sensor_[0].reset(p.x_nm);
+  sensor_[1].reset(p.y_nm);
+  sensed_.store({p.x_nm + sensor_options_.offset_nm, p.y_nm + sensor_options_.offset_nm});
+  inputs_.clear();
+  writes_ = 0;
+  reachable_ = kAllChannels;
+  fault_.reset();
   return DriverCode::kOk;
+}
+
+void SimDriver::declare(DriverInfo* info) const {
+  info->inputs = {{"sensor_x", "nm"}, {"sensor_y", "nm"}};
+  info->input_latency_samples = 0;
+  info->has_position_sensor = true;
+  info->sensor_input_x = 0;
+  info->sensor_input_y = 1;
+  info->can_read_back = true;
 }
 
 DriverCode SimDriver::output(const OutputBlock& block, std::size_t n) noexcept {
@@ -105,11 +138,36 @@ DriverCode SimDriver::output(const OutputBlock& block, std::size_t n) noexcept {
     if (queue_->failed()) return DriverCode::kDeviceError;
     if (queue_->free_space() < n) return DriverCode::kQueueFull;
   }
+  if (++writes_ == inject_.at_write) {  // the injected event: from this block on
+    reachable_ = inject_.reachable;
+    fault_ = DriverFault{inject_.kind, inject_.reachable, block.first_sample};
+  }
   const std::span<double> tx(true_x_.data(), n), ty(true_y_.data(), n);
-  x_->step_block(block.volts[0], tx);
-  y_->step_block(block.volts[1], ty);
+  x_->step_block(drive(0, block, n), tx);
+  y_->step_block(drive(1, block, n), ty);
+  for (int c = 0; c < kChannels; ++c)
+    if (reachable_ & channel_bit(static_cast<Channel>(c))) held_[c] = block.volts[c][n - 1];
   position_.store({tx[n - 1], ty[n - 1]});
+  sense(block.first_sample, n);
   return queue_ ? queue_->try_submit(block, tx, ty) : DriverCode::kOk;
+}
+
+// Channel c's drive for this block: the block's, or the held value when c is unreachable.
+std::span<const double> SimDriver::drive(int c, const OutputBlock& block, std::size_t n) noexcept {
+  if (reachable_ & channel_bit(static_cast<Channel>(c))) return block.volts[c].first(n);
+  std::fill_n(hold_[c].begin(), n, held_[c]);
+  return {hold_[c].data(), n};
+}
+
+// The sensor reading of every sample of the block just stepped, as input rows.
+void SimDriver::sense(std::uint64_t first, std::size_t n) noexcept {
+  double row[2] = {0.0, 0.0};
+  for (std::size_t i = 0; i < n; ++i) {
+    row[0] = sensor_[0].step(true_x_[i], first + i);
+    row[1] = sensor_[1].step(true_y_[i], first + i);
+    inputs_.push(first + i, row);
+  }
+  sensed_.store({row[0], row[1]});
 }
 
 DriverCode SimDriver::close(std::string* error) {
@@ -125,6 +183,32 @@ std::string SimDriver::device_error() const {
 
 void SimDriver::assume_outputs(const std::array<double, kChannels>& volts) {
   assumed_ = volts;
+}
+
+bool SimDriver::read_back(std::array<double, kChannels>* volts) {
+  if (!active()) return false;
+  *volts = held_;
+  return true;
+}
+
+std::size_t SimDriver::read_inputs(const InputRows& into) noexcept {
+  return inputs_.drain(into);
+}
+
+bool SimDriver::poll_fault(DriverFault* fault) noexcept {
+  if (!fault_) return false;
+  *fault = *fault_;
+  fault_.reset();
+  return true;
+}
+
+bool SimDriver::sensor_position(double* x_nm, double* y_nm) const noexcept {
+  Position p;
+  while (!sensed_.try_load(&p)) {
+  }
+  *x_nm = p.x_nm;
+  *y_nm = p.y_nm;
+  return true;
 }
 
 bool SimDriver::true_position(double* x_nm, double* y_nm) const noexcept {

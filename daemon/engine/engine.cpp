@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/driver_io.hpp"
 #include "engine/renderer.hpp"
 #include "engine/rt_thread.hpp"
 #include "engine/snapshot.hpp"
@@ -102,6 +103,7 @@ struct Engine::Impl {
                             // CLOCK_MONOTONIC, or the simulated clock when offline
   State effective_state(const Status& s) const;
   Result<bool> send(const Command& c, State expect);
+  void start_at(std::array<double, 3> volts, bool amplifier_enable);  // within the hard limits
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
 
   EngineSetup setup;
@@ -125,6 +127,8 @@ struct Engine::Impl {
   std::unique_ptr<Renderer> renderer;
   OutputPage page;  // the persisted outputs (unmapped when none)
   std::optional<std::array<double, 3>> initial_outputs;
+  bool initial_amplifier = false;
+  std::optional<DriverIo> io;  // the driver's faults, inputs, sensor (made in make())
 
   std::size_t lead = 0, fifo = 0;
   // The period state, touched only by whichever thread runs period().
@@ -237,7 +241,7 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
     written_at = now;
     queued_after = queued + (code == DriverCode::kOk ? static_cast<std::uint32_t>(n) : 0);
   }
-  st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
+  io->poll(driver, r, st);
   st.state = r.state();
   ++st.heartbeat;
   status.store(st);
@@ -292,6 +296,7 @@ Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& d
   m.fifo = info.fifo_samples;
   if (m.fifo > 0) m.lead = std::min(m.lead, m.fifo);
   m.renderer = std::make_unique<Renderer>(setup, m.snaps.read(), m.lead);
+  m.io.emplace(info, std::max(m.lead, m.fifo));
   m.status.store(m.renderer->status());
   if (!setup.output_page_path.empty()) m.page = OutputPage::open(setup.output_page_path);
   return e;
@@ -318,11 +323,19 @@ Result<std::vector<std::string>> Engine::set_initial_outputs(const std::array<do
     }
     v[c] = clamped;
   }
-  m.renderer->start_from(v, amplifier_enable);
-  m.status.store(m.renderer->status());
+  m.start_at(v, amplifier_enable);
   m.driver.assume_outputs(v);
   m.initial_outputs = v;
+  m.initial_amplifier = amplifier_enable;
   return notes;
+}
+
+// The renderer starts from these outputs (clamped into the hard limits) and ramps them to park.
+void Engine::Impl::start_at(std::array<double, 3> volts, bool amplifier_enable) {
+  for (int c = 0; c < 3; ++c)
+    volts[c] = std::clamp(volts[c], hard.channel[c].min_V, hard.channel[c].max_V);
+  renderer->start_from(volts, amplifier_enable);
+  status.store(renderer->status());
 }
 
 const std::optional<std::array<double, 3>>& Engine::initial_outputs() const {
@@ -338,6 +351,14 @@ Result<bool> Engine::Impl::activate() {
   if (c != DriverCode::kOk) {
     return ParamError{"driver", driver_code_text(c), "a driver that activates",
                       driver.last_error()};
+  }
+  // A driver that reads back its outputs says where they are: that overrides the output page.
+  if (const auto v = DriverIo::read_back(driver, info)) {
+    start_at(*v, initial_amplifier);
+    bool at_park = true;
+    for (int k = 0; k < 3; ++k)
+      at_park = at_park && (*v)[k] == hard.channel[k].park_V;
+    if (!at_park || initial_outputs) initial_outputs = *v;
   }
   report = RtReport{};
   return true;

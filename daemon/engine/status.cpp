@@ -41,6 +41,8 @@ const char* fault_text(Fault f) {
       return "drive beyond the voltage limits";
     case Fault::kHceRange:
       return "target outside the compensable range";
+    case Fault::kDriverFault:
+      return "driver fault event";
   }
   return "unknown";
 }

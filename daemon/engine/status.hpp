@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 
+#include "drivers/driver.hpp"
 #include "scan/drift.hpp"
 
 namespace spmscan::engine {
@@ -30,6 +31,7 @@ enum class Fault : std::uint8_t {
   kUnderrun,         ///< the output ran dry (the lead was lost)
   kLimit,            ///< a drive would have left the voltage limits (clamped, then latched)
   kHceRange,         ///< a target left the compensable range of the loop
+  kDriverFault,      ///< the driver reported a fault event (Status::driver_fault says which)
 };
 const char* fault_text(Fault f);  ///< "emergency stop", "driver error", …
 
@@ -73,6 +75,15 @@ struct Status {
   bool resumable = false;                  ///< paused within a scan (scan.resume continues it)
   std::uint64_t commands_done = 0;         ///< commands the RT thread has taken (done or refused)
   std::uint64_t commands_refused = 0;      ///< of those, refused by the state they met
+  // The driver beyond its outputs (engine/driver_io.cpp).
+  DriverFaultKind driver_fault = DriverFaultKind::kNone;  ///< the first fault event's kind
+  ChannelMask unreachable_channels = 0;  ///< outputs the driver no longer reaches (bit c)
+  bool has_position_sensor = false;      ///< sensor_x/y_nm hold the driver's sensor reading
+  double sensor_x_nm = 0, sensor_y_nm = 0;
+  std::uint8_t input_count = 0;             ///< the driver's input channels (DriverInfo)
+  std::array<double, kMaxInputs> inputs{};  ///< the latest input row
+  std::uint64_t input_sample = 0;           ///< its output sample index
+  std::uint64_t input_rows = 0;             ///< input rows read since start
 };
 
 }  // namespace spmscan::engine

@@ -10,6 +10,8 @@
 #include <memory>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/engine.hpp"
 #include "mock_driver.hpp"
 

@@ -1,8 +1,16 @@
 // info_methods.cpp: server.info and status.get — what the daemon is and what the engine does.
+#include <array>
 #include <chrono>
 #include <cstdint>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <type_traits>
 
 #include "api/handlers.hpp"
+#include "rpc/dispatch.hpp"
 
 namespace spmscan::api {
 
@@ -100,10 +108,7 @@ json info_json(const Context& ctx) {
           {"uptime_s", uptime}};
 }
 
-}  // namespace
-
-json status_json(const Context& ctx) {
-  const engine::Status s = ctx.engine.status();
+json status_of(const Context& ctx, const engine::Status& s) {
   const DriftStatus& d = s.drift;
   json true_position = nullptr;
   if (s.has_true_position) true_position = {{"x_nm", s.true_x_nm}, {"y_nm", s.true_y_nm}};
@@ -145,6 +150,45 @@ json status_json(const Context& ctx) {
   };
 }
 
+}  // namespace
+
+json status_json(const Context& ctx) {
+  return status_of(ctx, ctx.engine.status());
+}
+
+namespace {
+
+// status.get's result text, serialized once per engine status and shared by every caller until
+// the status changes (the engine publishes one per RT period; 16 clients ask far more often).
+// Keyed by the status record's bytes: equal bytes are an equal status, so a caller never sees
+// an older one than the engine gives it (a status.get after emergency_stop's reply included).
+class StatusText {
+ public:
+  explicit StatusText(const Context& ctx) : ctx_(ctx) {}
+
+  std::shared_ptr<const std::string> get() {
+    static_assert(std::is_trivially_copyable_v<engine::Status>);
+    const engine::Status now = ctx_.engine.status();
+    const std::lock_guard lock(mu_);  // the API thread's, but handle_line may come from anywhere
+    if (!text_ || std::memcmp(&now, &key_, sizeof now) != 0 ||
+        ctx_.engine.initial_outputs() != initial_) {
+      text_ = std::make_shared<const std::string>(rpc::to_line(status_of(ctx_, now)));
+      std::memcpy(&key_, &now, sizeof now);
+      initial_ = ctx_.engine.initial_outputs();
+    }
+    return text_;
+  }
+
+ private:
+  const Context& ctx_;
+  std::mutex mu_;
+  engine::Status key_;
+  std::optional<std::array<double, 3>> initial_;  // last_run's resumed_from
+  std::shared_ptr<const std::string> text_;
+};
+
+}  // namespace
+
 void register_info(rpc::Server& server, Context& ctx) {
   // server.info reads the config, which a reload (on the worker) replaces: a work method.
   add(server, ctx, "server.info", [](const json& params, Context& c) {
@@ -159,6 +203,8 @@ void register_info(rpc::Server& server, Context& ctx) {
         return status_json(c);
       },
       rpc::MethodClass::kControl);
+  server.add_shared_text("status.get",
+                         [text = std::make_shared<StatusText>(ctx)] { return text->get(); });
   server.set_status_source([&ctx] { return status_json(ctx); });
 }
 

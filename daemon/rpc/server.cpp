@@ -3,7 +3,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include <unistd.h>
@@ -103,6 +105,10 @@ struct Server::Impl : SessionHost {
       return;
     }
     auto plan = std::make_shared<Plan>(big ? Plan{} : dispatcher.plan(line));
+    if (auto shared = shared_text_reply(*plan, ctx)) {
+      reply(std::move(*shared));
+      return;
+    }
     for (const Call& c : plan->calls) {
       if (c.method_class != MethodClass::kControl) continue;
       // In order: an auth.login changes the session's own login state for the calls after it.
@@ -148,6 +154,34 @@ struct Server::Impl : SessionHost {
     if (queued == 0) work_queued.erase(ctx.client_id);
     refuse_work(*plan, posted);
     reply(reply_line(*plan));
+  }
+
+  /// The reply line of a lone, admitted call to a shared-text method with params absent, null or
+  /// {}, built around its shared text ("" for a notification); nullopt for anything else, which
+  /// the dispatcher answers. The text is framed as to_line() frames a result: keys in order.
+  std::optional<std::string> shared_text_reply(const Plan& plan, const CallContext& ctx) const {
+    if (plan.batch || plan.calls.size() != 1) return std::nullopt;
+    const Call& c = plan.calls.front();
+    if (c.handler == nullptr || c.method_class != MethodClass::kControl || !admitted(c, ctx)) {
+      return std::nullopt;
+    }
+    if (!c.params.is_null() && !(c.params.is_object() && c.params.empty())) return std::nullopt;
+    const auto source = shared_text.find(c.method);
+    if (source == shared_text.end()) return std::nullopt;
+    std::shared_ptr<const std::string> text;
+    try {
+      text = source->second();
+    } catch (const std::exception&) {
+      return std::nullopt;  // the handler answers with the error
+    }
+    if (!text) return std::nullopt;
+    if (c.notification) return std::string();
+    static constexpr std::string_view kMiddle = ",\"jsonrpc\":\"2.0\",\"result\":";
+    const std::string id = to_line(c.id);
+    std::string line;
+    line.reserve(7 + id.size() + kMiddle.size() + text->size() + 1);
+    line.append("{\"id\":").append(id).append(kMiddle).append(*text).push_back('}');
+    return line;
   }
 
   /// Answers every work call of `plan` with kQueueFull (the worker did not take it); a big
@@ -363,6 +397,8 @@ struct Server::Impl : SessionHost {
   ServerConfig cfg;
   Dispatcher dispatcher;
   std::function<json()> status_source;
+  std::map<std::string, std::function<std::shared_ptr<const std::string>()>, std::less<>>
+      shared_text;
   ClientEventCallback on_event;
   asio::local::stream_protocol::acceptor unix_acceptor;
   asio::ip::tcp::acceptor tcp_acceptor;
@@ -392,6 +428,11 @@ void Server::add_method(const std::string& name, Handler h, MethodClass c) {
 
 void Server::set_status_source(std::function<json()> source) {
   impl_->status_source = std::move(source);
+}
+
+void Server::add_shared_text(const std::string& name,
+                             std::function<std::shared_ptr<const std::string>()> text) {
+  impl_->shared_text[name] = std::move(text);
 }
 
 void Server::on_client_event(ClientEventCallback callback) {

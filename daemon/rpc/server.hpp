@@ -140,6 +140,12 @@ class Server {
   void add_method(const std::string& name, Handler h, MethodClass c = MethodClass::kWork);
   /// The status object pushed to subscribers (called on the API thread at the push rate).
   void set_status_source(std::function<nlohmann::json()> source);
+  /// Answers a lone call of the kControl method `name` with params absent, null or {} by the
+  /// result text `text` gives, serialized once and shared by every caller (status.get: once per
+  /// engine update), with no json tree per request. Other calls of `name` (other params, in a
+  /// batch) run the handler add_method registered under it, which must give the same result.
+  void add_shared_text(const std::string& name,
+                       std::function<std::shared_ptr<const std::string>()> text);
   /// Where client events go (connections, drops, refusals) for the caller to log.
   void on_client_event(ClientEventCallback callback);
 

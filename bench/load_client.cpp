@@ -1,11 +1,14 @@
-// load_client.cpp: the client side of bench/load.sh beside bench_daemon — a subscriber that
-// never reads (and how soon spmscand drops it), the engine's overruns and wake-up latency of a
-// loaded run against an unloaded one, and the soak's per-minute samples, as JSON lines.
+// load_client.cpp: the client side of bench/load.sh beside bench_daemon — status.get round
+// trips of 1, 16 and 64 closed-loop clients, a subscriber that never reads (and how soon spmscand
+// drops it), the engine's overruns and wake-up latency of a loaded run against an unloaded one, and
+// the soak's per-minute samples, as JSON lines.
 #include <poll.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -26,7 +29,8 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 int usage() {
-  std::cerr << "usage: load_client stall SOCKET RATE_HZ TIMEOUT_S\n"
+  std::cerr << "usage: load_client rtt SOCKET SECONDS REPEATS LABEL\n"
+               "       load_client stall SOCKET RATE_HZ TIMEOUT_S\n"
                "       load_client latency UNLOADED_BEFORE UNLOADED_AFTER LOADED_BEFORE "
                "LOADED_AFTER LABEL\n"
                "       load_client sample SOCKET PID ELAPSED_S\n"
@@ -102,6 +106,124 @@ int stall(const std::string& socket, double rate_hz, double timeout_s) {
                     {"rate_hz", rate_hz}}
                    .dump()
             << "\n";
+  return 0;
+}
+
+// A connected Unix stream socket, or -1 (the reason on stderr).
+int connect_unix(const std::string& socket) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, socket.c_str(), sizeof addr.sun_path - 1);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    std::cerr << "load_client: connect " << socket << ": " << std::strerror(errno) << "\n";
+    if (fd >= 0) ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Round trips (µs, sorted) of `clients` connections each calling status.get back to back (closed
+// loop) for `seconds`. The reply line is read, not parsed: the client's own JSON work would
+// compete with the daemon for the same cores. Empty when a client failed.
+std::vector<double> round_trips(const std::string& socket, int clients, double seconds) {
+  std::vector<std::vector<double>> per(clients);
+  std::atomic<int> failed{0};
+  std::atomic<int> ready{0};
+  std::vector<std::thread> threads;
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  for (int k = 0; k < clients; ++k) {
+    threads.emplace_back([&, k] {
+      const int fd = connect_unix(socket);
+      if (fd < 0) {
+        ++failed;
+        return;
+      }
+      per[k].reserve(1 << 16);
+      std::string in;
+      char chunk[16384];
+      for (long id = 1; Clock::now() < end; ++id) {
+        const std::string req =
+            R"({"jsonrpc":"2.0","method":"status.get","id":)" + std::to_string(id) + "}\n";
+        const auto t0 = Clock::now();
+        if (::send(fd, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) {
+          ++failed;
+          break;
+        }
+        std::size_t nl;
+        while ((nl = in.find('\n')) == std::string::npos) {
+          const ssize_t n = ::recv(fd, chunk, sizeof chunk, 0);
+          if (n <= 0) {
+            ++failed;
+            ::close(fd);
+            return;
+          }
+          in.append(chunk, static_cast<std::size_t>(n));
+        }
+        const auto t1 = Clock::now();
+        // The reply to this call: {"id":<id>,"jsonrpc":"2.0","result":…}.
+        if (in.rfind("{\"id\":" + std::to_string(id) + ",", 0) != 0 ||
+            in.find("\"result\":") >= nl) {
+          ++failed;
+          break;
+        }
+        in.erase(0, nl + 1);
+        per[k].push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      }
+      ::close(fd);
+    });
+  }
+  for (auto& t : threads)
+    t.join();
+  if (failed) {
+    std::cerr << "load_client: " << failed << " of " << clients << " clients failed\n";
+    return {};
+  }
+  std::vector<double> all;
+  for (const auto& v : per)
+    all.insert(all.end(), v.begin(), v.end());
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1));
+  return sorted[k];
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// `rtt`: status.get round-trip p50 and p99 with 1, 16 and 64 closed-loop clients, `repeats`
+// rounds of `seconds` each per client count (interleaved, so that every round has its own
+// one-client baseline); the medians of the rounds, each with the one-client median of the run.
+int rtt(const std::string& socket, double seconds, int repeats, const std::string& label) {
+  const int counts[] = {1, 16, 64};
+  std::vector<double> p50[3], p99[3];
+  std::size_t calls[3] = {};
+  for (int r = 0; r < repeats; ++r) {
+    for (int k = 0; k < 3; ++k) {
+      const auto t = round_trips(socket, counts[k], seconds);
+      if (t.empty()) return 1;
+      p50[k].push_back(quantile(t, 0.5));
+      p99[k].push_back(quantile(t, 0.99));
+      calls[k] += t.size();
+    }
+  }
+  const double one50 = median(p50[0]), one99 = median(p99[0]);
+  for (int k = 0; k < 3; ++k) {
+    const std::string tag = std::to_string(counts[k]) + (counts[k] == 1 ? " client" : " clients") +
+                            " in closed loop, " + label;
+    const std::string stat = "median of " + std::to_string(repeats) + " rounds of " +
+                             json(seconds).dump() + " s (" + std::to_string(calls[k]) + " calls)";
+    figure("API status.get round trip p50, " + tag, median(p50[k]), "us", one50,
+           "one client alone p50, same run", "p50, " + stat);
+    figure("API status.get round trip p99, " + tag, median(p99[k]), "us", one99,
+           "one client alone p99, same run", "p99, " + stat);
+  }
   return 0;
 }
 
@@ -206,6 +328,7 @@ int sample(const std::string& socket, int pid, double elapsed_s) {
 int main(int argc, char** argv) {
   const std::vector<std::string> a(argv + 1, argv + argc);
   try {
+    if (a.size() == 5 && a[0] == "rtt") return rtt(a[1], std::stod(a[2]), std::stoi(a[3]), a[4]);
     if (a.size() == 4 && a[0] == "stall") return stall(a[1], std::stod(a[2]), std::stod(a[3]));
     if (a.size() == 6 && a[0] == "latency") return latency(a[1], a[2], a[3], a[4], a[5]);
     if (a.size() == 4 && a[0] == "sample") return sample(a[1], std::stoi(a[2]), std::stod(a[3]));

@@ -16,27 +16,15 @@ void add(rpc::Server& server, Context& ctx, const std::string& name, Method m, r
         try {
           return m(params, ctx);
         } catch (const config::FieldError& e) {
-          throw rpc::to_rpc_error(e.error, rpc::code::kInvalidParams);
+          throw rpc::to_rpc_error(e.error);
         }
       },
       c);
 }
 
-void refused(const ParamError& e) {
-  if (e.field == "state") {
-    const bool fault = e.value == engine::state_name(engine::State::kFault);
-    throw rpc::to_rpc_error(e, fault ? rpc::code::kFault : rpc::code::kBusy);
-  }
-  // The engine refuses a change of the loops or the trajectory while scanning, and a command
-  // when its queue is full: both are conflicts with what it is doing, not bad values.
-  if (e.field == "command" || e.value == "changed") throw rpc::to_rpc_error(e, rpc::code::kBusy);
-  if (engine::is_range_error(e)) throw rpc::to_rpc_error(e, rpc::code::kRange);
-  throw rpc::to_rpc_error(e, rpc::code::kInvalidParams);
-}
-
 json commit(Context& ctx, const engine::Settings& next, const json& patch) {
   auto applied = ctx.engine.apply(next);
-  if (!applied) refused(applied.error());
+  if (!applied) throw rpc::to_rpc_error(applied.error());
   json reply = {{"settings_version", applied.value()}};
   if (!patch.empty()) {
     auto saved = ctx.persistence.merge(patch);

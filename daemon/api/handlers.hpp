@@ -15,17 +15,13 @@ namespace spmscan::api {
 /// A method body: params → result; throws config::FieldError (→ kInvalidParams) or RpcError.
 using Method = std::function<nlohmann::json(const nlohmann::json& params, Context& ctx)>;
 
-/// Registers `name` on the server with the FieldError → RpcError mapping. Methods are work
+/// Registers `name` on the server with the FieldError → RpcError mapping (rpc::to_rpc_error:
+/// the code follows the error's kind). Methods are work
 /// (run on the request worker, one at a time) unless registered as rpc::MethodClass::kControl:
 /// those run at once on the API thread and may touch only the engine's control calls
 /// (emergency_stop, scan_stop, fault_reset, status) — never settings(), the config or files.
 void add(rpc::Server& server, Context& ctx, const std::string& name, Method m,
          rpc::MethodClass c = rpc::MethodClass::kWork);
-
-/// Throws the RpcError for an engine refusal: a state conflict → kBusy (kFault when a fault is
-/// latched), a frame beyond the drive or compensable range → kRange, anything else
-/// kInvalidParams.
-[[noreturn]] void refused(const ParamError& e);
 
 /// Applies `next` to the engine (which makes the range check; nothing changes when it
 /// refuses), then merges `patch` into the persisted tunables. Returns {"settings_version": v},

@@ -21,7 +21,7 @@ void add_command(rpc::Server& server, Context& ctx, const std::string& name,
       [command](const json& params, Context& c) {
         params_of(params).finish();
         auto r = (c.engine.*command)();
-        if (!r) refused(r.error());
+        if (!r) throw rpc::to_rpc_error(r.error());
         return json(true);
       },
       method_class);
@@ -63,13 +63,10 @@ json move_to(const json& params, Context& c) {
   f.finish();
   auto r = c.engine.move_to(m);
   if (!r) {
+    ParamError e = r.error();
     // The engine names x_nm when the path leaves the compensable range of the loops.
-    if (r.error().field == "x_nm") {
-      ParamError e = r.error();
-      e.field = "/x_nm";
-      throw rpc::to_rpc_error(e, rpc::code::kRange);
-    }
-    refused(r.error());
+    if (e.kind == ErrorKind::kRange) e.field = "/x_nm";
+    throw rpc::to_rpc_error(e);
   }
   return json(true);
 }

@@ -80,10 +80,8 @@ void register_state(rpc::Server& server, Context& ctx) {
       [](const json& params, Context& c) {
         params_of(params).finish();
         auto r = c.engine.fault_reset();
-        if (!r) {
-          // No fault latched is a state conflict like any other, not kFault.
-          throw rpc::to_rpc_error(r.error(), rpc::code::kBusy);
-        }
+        // No fault latched is a state conflict like any other (the engine's kBusy, not kFault).
+        if (!r) throw rpc::to_rpc_error(r.error());
         return json(true);
       },
       rpc::MethodClass::kControl);

@@ -78,15 +78,13 @@ bool scan_busy(State s) {
          s == State::kPaused || s == State::kMoving;
 }
 
+// A refusal for the engine's state: kFault while a fault is latched, else kBusy.
 ParamError state_error(State s, const char* allowed, std::string reason) {
-  return ParamError{"state", state_name(s), allowed, std::move(reason)};
+  const ErrorKind kind = s == State::kFault ? ErrorKind::kFault : ErrorKind::kBusy;
+  return ParamError{"state", state_name(s), allowed, std::move(reason), kind};
 }
 
 }  // namespace
-
-bool is_range_error(const ParamError& e) {
-  return e.field == "frame";
-}
 
 struct Engine::Impl {
   Impl(const EngineSetup& st, Driver& d, const DriverInfo& i, const Limits& h, Snapshot first)
@@ -257,7 +255,7 @@ State Engine::Impl::effective_state(const Status& s) const {
 Result<bool> Engine::Impl::send(const Command& c, State expect) {
   if (!commands.try_push(c)) {
     return ParamError{"command", "queue full", "a free slot in the engine's command queue",
-                      "the RT thread is not taking commands (is it running?)"};
+                      "the RT thread is not taking commands (is it running?)", ErrorKind::kBusy};
   }
   ++commands_sent;
   expected = expect;
@@ -453,11 +451,12 @@ Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_
         std::string("the engine is ") + state_name(st) + ": stop the scan first";
     if (!same_model(snap->settings, settings)) {
       return ParamError{"model.loops", "changed", "the loops and HCE options in use",
-                        "model.loops cannot change while scanning (" + why + ")"};
+                        "model.loops cannot change while scanning (" + why + ")", ErrorKind::kBusy};
     }
     if (!same_trajectory(snap->settings.trajectory, settings.trajectory)) {
       return ParamError{"trajectory", "changed", "the trajectory in use",
-                        "the trajectory cannot change while scanning (" + why + ")"};
+                        "the trajectory cannot change while scanning (" + why + ")",
+                        ErrorKind::kBusy};
     }
   }
   auto range = check_frame_range(snap.value(), now.drift.applied);
@@ -578,7 +577,8 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
                           "a point whose path stays in the compensable range",
                           "the path reaches axis targets (" + check::num(tx) + ", " +
                               check::num(ty) +
-                              ") nm, outside the compensable range of model.loops (y0 ± by)"};
+                              ") nm, outside the compensable range of model.loops (y0 ± by)",
+                          ErrorKind::kRange};
       }
     }
   }
@@ -596,8 +596,11 @@ Result<bool> Engine::fault_reset() {
   const State st = m.effective_state(now);
   if (st != State::kFault) return state_error(st, "fault", "no fault is latched");
   if (m.estop.load() || !now.parked) {
-    return state_error(st, "fault with every output parked",
-                       "the outputs are still ramping to park: retry once status.parked");
+    // In fault, as asked, but not yet parked: a wait, not a fault to reset first.
+    ParamError e = state_error(st, "fault with every output parked",
+                               "the outputs are still ramping to park: retry once status.parked");
+    e.kind = ErrorKind::kBusy;
+    return e;
   }
   return m.send({Command::Kind::kFaultReset, {}}, State::kIdle);
 }

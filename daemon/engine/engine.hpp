@@ -36,10 +36,6 @@ struct MoveRequest {
   double settle_s = 0;        ///< hold after arrival for creep to settle
 };
 
-/// True for the errors of apply() that say a frame does not fit the drive or compensable range
-/// (field "frame"; the rpc code kRange), false for an invalid field.
-bool is_range_error(const ParamError& e);
-
 /// The engine. All public methods are called from non-RT threads (the API thread); they never
 /// wait for the RT thread. A rejected call changes nothing.
 class Engine {

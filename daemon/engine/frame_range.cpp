@@ -406,12 +406,14 @@ Result<RangeCheck> check_frame_range(const Snapshot& s, AxisNm drift_offset) {
     if (r.max_V[c] > l.max_V) {
       return ParamError{"frame", volts(r.max_V[c]) + " V", allowed,
                         std::string(kUpper[c]) + " drive reaches " + volts(r.max_V[c]) + " V, " +
-                            volts(r.max_V[c] - l.max_V) + " V above " + lim + ".max_V"};
+                            volts(r.max_V[c] - l.max_V) + " V above " + lim + ".max_V",
+                        ErrorKind::kRange};
     }
     if (r.min_V[c] < l.min_V) {
       return ParamError{"frame", volts(r.min_V[c]) + " V", allowed,
                         std::string(kUpper[c]) + " drive reaches " + volts(r.min_V[c]) + " V, " +
-                            volts(l.min_V - r.min_V[c]) + " V below " + lim + ".min_V"};
+                            volts(l.min_V - r.min_V[c]) + " V below " + lim + ".min_V",
+                        ErrorKind::kRange};
     }
   }
   return r;

@@ -115,6 +115,7 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     return bad("z_volts_per_nm", s.z_volts_per_nm, "−1000 … 1000 V/nm");
 
   HceOptions opt = s.hce;
+  if (auto ok = check_options(opt); !ok) return under("model.hce", ok.error());
   std::array<Result<HceAxis>, 2> axes{ParamError{}, ParamError{}};
   std::array<LinearGain, 2> linear{};
   for (int i = 0; i < 2; ++i) {
@@ -122,11 +123,7 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     auto loop = Loop::make(s.loops[i]);
     if (!loop) return under(at, loop.error());
     axes[i] = HceAxis::make(loop.value(), opt);
-    if (!axes[i]) {
-      ParamError e = axes[i].error();
-      // HceAxis names the options' fields bare; the loop's fields go under the loop.
-      return under(e.field == "minor_split_exponent" ? std::string("model.hce") : at, e);
-    }
+    if (!axes[i]) return under(at, axes[i].error());  // the options passed above
     const LoopParams& p = s.loops[i];
     linear[i] = {p.x0, p.y0, p.bx / p.by};
   }
@@ -154,8 +151,8 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
   const DriftLimitsConfig dl{hx.y_min(), hx.y_max(), hy.y_min(), hy.y_max(), 0.0};
   auto limiter = DriftLimiter::make(dl, box);
   if (!limiter) {
-    ParamError e = limiter.error();
-    const bool x_axis = e.field == "window.x";
+    ParamError e = limiter.error();  // kind kRange: the frame does not fit the loops
+    const bool x_axis = DriftLimiter::axis_outside(dl, box) == 0;
     e.field = "frame";
     e.reason = std::string(x_axis ? "X" : "Y") +
                " targets leave the compensable range of model.loops[" + (x_axis ? "0" : "1") +

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/result.hpp"
+#include "rpc/error_code.hpp"
 
 namespace spmscan::rpc {
 
@@ -58,10 +59,11 @@ struct RpcError {
   nlohmann::json data = nullptr;  ///< optional structured detail (e.g. {"field": "/x", …})
 };
 
-/// An RpcError from a rejected parameter: its message ("/x = 5 is invalid: allowed …") and a
-/// data object {"field", "value", "allowed"} a client can act on.
-inline RpcError to_rpc_error(const ParamError& e, int error_code = code::kInvalidParams) {
-  return RpcError{error_code, e.message(),
+/// An RpcError from a rejected parameter: the code of its kind (code_of), its message
+/// ("/x = 5 is invalid: allowed …") and a data object {"field", "value", "allowed"} a client can
+/// act on.
+inline RpcError to_rpc_error(const ParamError& e) {
+  return RpcError{code_of(e.kind), e.message(),
                   nlohmann::json{{"field", e.field}, {"value", e.value}, {"allowed", e.allowed}}};
 }
 

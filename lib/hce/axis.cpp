@@ -9,10 +9,9 @@
 
 namespace spmscan {
 
-namespace {
-
 Result<bool> check_options(const HceOptions& options) {
-  if (!(options.minor_split_exponent >= 0.5 && options.minor_split_exponent <= 4.0)) {
+  if (!(options.minor_split_exponent >= HceOptions::kMinSplitExponent &&
+        options.minor_split_exponent <= HceOptions::kMaxSplitExponent)) {
     return check::bad("minor_split_exponent", options.minor_split_exponent,
                       "0.5 … 4 (1: the 1995 rule)");
   }
@@ -23,8 +22,6 @@ Result<bool> check_options(const HceOptions& options) {
   }
   return true;
 }
-
-}  // namespace
 
 HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt)
     : inverse_(inv), memory_(mem), options_(opt) {

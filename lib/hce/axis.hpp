@@ -36,7 +36,15 @@ struct HceOptions {
   double minor_split_exponent = 1.0;
   /// The minor-loop law; minor_split_exponent applies to kScaled only.
   MinorLoopLaw minor_loops = MinorLoopLaw::kScaled;
+
+  /// The range of minor_split_exponent check_options() accepts (the one home of the bound).
+  static constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
+
+  friend bool operator==(const HceOptions&, const HceOptions&) = default;
 };
+
+/// Refuses options outside their ranges, naming the field bare ("minor_split_exponent").
+Result<bool> check_options(const HceOptions& options);
 
 /// Desired displacement → drive voltage for one axis, following the motion's history: each
 /// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at

@@ -2,11 +2,21 @@
 #pragma once
 
 #include <cassert>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <variant>
 
 namespace spmscan {
+
+/// What kind of refusal a ParamError is, set where the error is made. The daemon maps each kind
+/// onto one JSON-RPC error code (daemon/rpc/error_code.cpp); nothing reads the message to decide.
+enum class ErrorKind : std::uint8_t {
+  kInvalid,  ///< the value lies outside its allowed range or set (the default)
+  kRange,    ///< valid, but the drive it asks for leaves the voltage or compensable range
+  kBusy,     ///< conflicts with what the engine is doing (a scan runs, the command queue is full)
+  kFault,    ///< refused because a fault is latched: fault.reset first
+};
 
 /// Why a value was rejected: the field by name, the value given, and the range it must lie in.
 struct ParamError {
@@ -14,6 +24,7 @@ struct ParamError {
   std::string value;    ///< the rejected value, printed
   std::string allowed;  ///< the allowed range or set, in words
   std::string reason;   ///< optional extra explanation (empty when the range says it all)
+  ErrorKind kind = ErrorKind::kInvalid;  ///< what kind of refusal (never derived from the text)
 
   /// One-line message: "field = value is out of range: allowed …".
   std::string message() const {

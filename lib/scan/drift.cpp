@@ -82,6 +82,15 @@ AxisNm UserDrift::at(double t_s) const {
   return {a.offset.x + (b.offset.x - a.offset.x) * f, a.offset.y + (b.offset.y - a.offset.y) * f};
 }
 
+int DriftLimiter::axis_outside(const DriftLimitsConfig& c, const AxisBox& w) {
+  auto fits = [&c](double lo, double hi, double box_lo, double box_hi) {
+    return box_lo >= lo + c.margin_nm && box_hi <= hi - c.margin_nm;
+  };
+  if (!fits(c.x_min_nm, c.x_max_nm, w.x_min, w.x_max)) return 0;
+  if (!fits(c.y_min_nm, c.y_max_nm, w.y_min, w.y_max)) return 1;
+  return -1;
+}
+
 Result<DriftLimiter> DriftLimiter::make(const DriftLimitsConfig& c, const AxisBox& window) {
   const struct {
     const char* axis;
@@ -103,15 +112,16 @@ Result<DriftLimiter> DriftLimiter::make(const DriftLimitsConfig& c, const AxisBo
   DriftLimiter l;
   double* lo[] = {&l.lo_.x, &l.lo_.y};
   double* hi[] = {&l.hi_.x, &l.hi_.y};
+  const int outside = axis_outside(c, window);
   for (int i = 0; i < 2; ++i) {
     const auto& a = axes[i];
     const double allowed_min = a.min + c.margin_nm, allowed_max = a.max - c.margin_nm;
-    if (!(a.box_min >= allowed_min && a.box_max <= allowed_max)) {
-      return ParamError{std::string("window.") + a.axis,
-                        "[" + num(a.box_min) + ", " + num(a.box_max) + "] nm",
-                        "targets inside [" + num(allowed_min) + ", " + num(allowed_max) +
-                            "] nm (the axis range minus margin_nm)",
-                        "the window, overscan included, must fit before any drift offset"};
+    if (i == outside) {
+      return ParamError{
+          std::string("window.") + a.axis, "[" + num(a.box_min) + ", " + num(a.box_max) + "] nm",
+          "targets inside [" + num(allowed_min) + ", " + num(allowed_max) +
+              "] nm (the axis range minus margin_nm)",
+          "the window, overscan included, must fit before any drift offset", ErrorKind::kRange};
     }
     *lo[i] = allowed_min - a.box_min;
     *hi[i] = allowed_max - a.box_max;

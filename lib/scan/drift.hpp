@@ -69,8 +69,12 @@ struct DriftLimitsConfig {
 class DriftLimiter {
  public:
   /// Limits for a window whose targets span `window` (Window::box over the raster's extent);
-  /// fails, naming the axis, when that window does not fit the range minus the margin.
+  /// fails, naming the axis, when that window does not fit the range minus the margin (kind
+  /// ErrorKind::kRange: the values are valid, the window is too wide for the range).
   static Result<DriftLimiter> make(const DriftLimitsConfig& c, const AxisBox& window);
+  /// The first axis (0: X, 1: Y) whose window targets leave its range minus the margin, −1 when
+  /// both fit: the axis make() names.
+  static int axis_outside(const DriftLimitsConfig& c, const AxisBox& window);
 
   /// Sums the components and saturates the sum per axis.
   DriftStatus apply(const DriftComponents& c) const;

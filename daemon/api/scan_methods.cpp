@@ -3,6 +3,7 @@
 
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
+#include "scan/window.hpp"
 
 namespace spmscan::api {
 
@@ -52,8 +53,8 @@ json move_to(const json& params, Context& c) {
   engine::MoveRequest m;
   config::required(f, "x_nm", "a number (sample x, nm)");
   config::required(f, "y_nm", "a number (sample y, nm)");
-  f.number("x_nm", m.x_nm, -1e9, 1e9, "nm");
-  f.number("y_nm", m.y_nm, -1e9, 1e9, "nm");
+  f.number("x_nm", m.x_nm, -kMaxNm, kMaxNm, "nm");
+  f.number("y_nm", m.y_nm, -kMaxNm, kMaxNm, "nm");
   f.positive("speed_nm_s", m.speed_nm_s, 1e12, "nm/s");
   double approach_deg = 0;
   f.number("approach_deg", approach_deg, -360, 360, "°");

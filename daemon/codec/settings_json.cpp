@@ -11,6 +11,7 @@
 #include "model/loop.hpp"
 #include "model/param_check.hpp"
 #include "scan/raster.hpp"
+#include "scan/window.hpp"
 #include "schema/loop_json.hpp"
 
 namespace spmscan::api {
@@ -22,12 +23,6 @@ using nlohmann::json;
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr double kMaxNm = 1e9;             // the window's own bound on sizes and centres
-constexpr double kMaxVolts = 1e4;          // no amplifier drives a piezo beyond this
-constexpr double kMaxSlewV = 1e9;          // V/s
-constexpr double kMaxSlewNm = 1e12;        // nm/s
-constexpr double kMaxSlewDeg = 1e6;        // deg/s
-constexpr std::size_t kMaxKnots = 100000;  // drift table
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
 
@@ -161,19 +156,27 @@ void read_window(const json& j, const std::string& path, engine::Settings& s) {
     std::array<double, 4> m{};
     for (std::size_t i = 0; i < 4; ++i) {
       const json& e = (*c)[i];
-      const std::string at = f.path("calibration") + "/" + std::to_string(i);
-      if (!e.is_number() || !check::within(e.get<double>(), -10, 10)) refuse(at, e, "−10 … 10");
+      if (!e.is_number()) refuse(f.path("calibration") + "/" + std::to_string(i), e, "a number");
       m[i] = e.get<double>();
     }
-    const double det = m[0] * m[3] - m[1] * m[2];
-    if (!(std::abs(det) >= 1e-6)) {
-      refuse(f.path("calibration"), *c, "an invertible matrix (|det| ≥ 1e-6)",
-             "determinant " + check::num(det));
+    // The window's own rule and bounds (WindowConfig); its field names map onto JSON pointers:
+    // "calibration[i]" → …/calibration/i, "calibration" → …/calibration.
+    if (auto r = Window::check_calibration(m); !r) {
+      ParamError e = r.error();
+      std::string at = f.path("calibration");
+      for (std::size_t i = 0; i < 4; ++i) {
+        if (e.field != "calibration[" + std::to_string(i) + "]") continue;
+        at += "/" + std::to_string(i);
+        e.value = (*c)[i].dump();
+      }
+      e.field = at;
+      throw config::FieldError{e};
     }
     out.calibration = m;
   }
-  f.number("plane_gx", out.plane_gx, -1, 1, "nm/nm");
-  f.number("plane_gy", out.plane_gy, -1, 1, "nm/nm");
+  constexpr double kSlope = WindowConfig::kMaxPlaneSlope;
+  f.number("plane_gx", out.plane_gx, -kSlope, kSlope, "nm/nm");
+  f.number("plane_gy", out.plane_gy, -kSlope, kSlope, "nm/nm");
   f.number("z_volts_per_nm", s.z_volts_per_nm, -1000, 1000, "V/nm");
   f.finish();
 }

@@ -1,6 +1,7 @@
 // settings_json.hpp: engine::Settings sections ↔ the JSON objects of the config and the API.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,17 @@
 #include "engine/settings.hpp"
 
 namespace spmscan::api {
+
+/// Bounds the codec itself owns (no lib make() checks these; the schemas document them). Lengths
+/// and centres take kMaxNm (scan/window.hpp), the window's bounds WindowConfig's, the minor-loop
+/// exponent HceOptions'.
+
+/// |min_V|, |max_V|, |park_V| (V): no amplifier drives a piezo beyond this.
+inline constexpr double kMaxVolts = 1e4;
+inline constexpr double kMaxSlewV = 1e9;          ///< slew_V_per_s (V/s)
+inline constexpr double kMaxSlewNm = 1e12;        ///< centre/size slew, tip speed (nm/s)
+inline constexpr double kMaxSlewDeg = 1e6;        ///< rotation_slew_deg_s (°/s)
+inline constexpr std::size_t kMaxKnots = 100000;  ///< drift table knots
 
 // Every read_* applies the members present in `j` to `out` (partial update: absent members keep
 // their values) and throws config::FieldError naming the JSON path (`path` prefixes it), the
@@ -61,7 +73,8 @@ nlohmann::json profile_json(const config::ModelProfile& p);  ///< the profile ob
 void read_model(const nlohmann::json& j, const std::string& path, engine::Settings& out);
 nlohmann::json model_json(const engine::Settings& s);  ///< the model object
 
-/// Minor-loop split exponent range (HceOptions).
-inline constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
+/// Minor-loop split exponent range: HceOptions' own bounds (the one home), under the codec's names.
+inline constexpr double kMinSplitExponent = HceOptions::kMinSplitExponent;
+inline constexpr double kMaxSplitExponent = HceOptions::kMaxSplitExponent;
 
 }  // namespace spmscan::api

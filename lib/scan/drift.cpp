@@ -14,7 +14,6 @@ using check::bad;
 using check::num;
 using check::within;
 
-constexpr double kMaxNm = 1e9;        // one metre: anything larger is a units error
 constexpr double kMaxVelocity = 1e4;  // nm/s: 10 µm/s is no drift any more
 constexpr std::size_t kMaxKnots = 65536;
 

@@ -14,7 +14,6 @@ namespace {
 using check::bad;
 using check::within;
 
-constexpr double kMaxNm = 1e9;        // one metre: anything larger is a units error
 constexpr double kMaxSamples = 9e15;  // below 2^53: sample indices stay exact in doubles
 
 }  // namespace

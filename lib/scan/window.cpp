@@ -15,14 +15,27 @@ using check::bad;
 using check::num;
 using check::within;
 
-constexpr double kMaxNm = 1e9;  // one metre: anything larger is a units error
-// Cross-talk and non-orthogonality corrections are near the identity; a determinant outside
-// this range is a units error or a (nearly) singular matrix.
-constexpr double kMinDet = 0.1, kMaxDet = 10.0;
-constexpr double kMaxEntry = 10.0;
-constexpr double kMaxSlope = 1.0;  // 45°
+constexpr double kMaxSlope = WindowConfig::kMaxPlaneSlope;
 
 }  // namespace
+
+Result<bool> Window::check_calibration(const std::array<double, 4>& m) {
+  constexpr double kMaxEntry = WindowConfig::kMaxCalibrationEntry;
+  for (int i = 0; i < 4; ++i) {
+    if (!within(m[i], -kMaxEntry, kMaxEntry))
+      return bad("calibration[" + std::to_string(i) + "]", m[i], "−10 … 10");
+  }
+  const double det = m[0] * m[3] - m[1] * m[2];
+  if (!within(det, WindowConfig::kMinCalibrationDet, WindowConfig::kMaxCalibrationDet)) {
+    return ParamError{
+        "calibration",
+        "[" + num(m[0]) + ", " + num(m[1]) + "; " + num(m[2]) + ", " + num(m[3]) + "]",
+        "a matrix with determinant 0.1 … 10",
+        "its determinant is " + num(det) +
+            ": cross-talk corrections are near the identity and keep orientation"};
+  }
+  return true;
+}
 
 Result<Window> Window::make(const WindowConfig& c) {
   if (!(c.size_x_nm > 0.0 && c.size_x_nm <= kMaxNm))
@@ -36,20 +49,8 @@ Result<Window> Window::make(const WindowConfig& c) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   if (!within(c.rotation_rad, -kTwoPi, kTwoPi))
     return bad("rotation_rad", c.rotation_rad, "−2π … 2π rad");
-  for (int i = 0; i < 4; ++i) {
-    if (!within(c.calibration[i], -kMaxEntry, kMaxEntry))
-      return bad("calibration[" + std::to_string(i) + "]", c.calibration[i], "−10 … 10");
-  }
+  if (auto r = check_calibration(c.calibration); !r) return r.error();
   const auto& m = c.calibration;
-  const double det = m[0] * m[3] - m[1] * m[2];
-  if (!within(det, kMinDet, kMaxDet)) {
-    return ParamError{
-        "calibration",
-        "[" + num(m[0]) + ", " + num(m[1]) + "; " + num(m[2]) + ", " + num(m[3]) + "]",
-        "a matrix with determinant 0.1 … 10",
-        "its determinant is " + num(det) +
-            ": cross-talk corrections are near the identity and keep orientation"};
-  }
   if (!within(c.plane_gx, -kMaxSlope, kMaxSlope))
     return bad("plane_gx", c.plane_gx, "−1 … 1 (nm/nm, at most 45°)");
   if (!within(c.plane_gy, -kMaxSlope, kMaxSlope))

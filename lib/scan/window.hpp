@@ -8,6 +8,10 @@
 
 namespace spmscan {
 
+/// The largest length, centre or offset any scan setting takes (one metre): anything larger is a
+/// units error. The one home of the bound: the window, the moves, the drift and the API use it.
+inline constexpr double kMaxNm = 1e9;
+
 /// A pair of per-axis values in nm (or nm/s where a field says so), in axis coordinates: the
 /// units of the targets the HCE receives.
 struct AxisNm {
@@ -40,6 +44,19 @@ struct WindowConfig {
   std::array<double, 4> calibration{1.0, 0.0, 0.0, 1.0};
   double plane_gx = 0.0;  ///< sample plane slope along sample x (nm/nm): z = gx·x + gy·y
   double plane_gy = 0.0;  ///< sample plane slope along sample y (nm/nm)
+
+  /// Bounds Window::make() checks (the config and API schemas document the same numbers).
+  /// Each calibration entry lies in ±kMaxCalibrationEntry, its determinant in
+  /// [kMinCalibrationDet, kMaxCalibrationDet]: a cross-talk correction is near the identity,
+  /// keeps the axes' orientation (det > 0; a mirror is a wiring error, not cross-talk) and
+  /// scales areas by at most 10× either way (beyond that it is a units error). A bound on |det|
+  /// alone (e.g. |det| ≥ 1e-6) would admit mirrored and nearly singular maps whose inverse
+  /// amplifies a small target error into a large drive.
+  static constexpr double kMaxCalibrationEntry = 10.0;
+  static constexpr double kMinCalibrationDet = 0.1, kMaxCalibrationDet = 10.0;
+  static constexpr double kMaxPlaneSlope = 1.0;  ///< |plane_gx|, |plane_gy| (nm/nm, 45°)
+
+  friend bool operator==(const WindowConfig&, const WindowConfig&) = default;
 };
 
 /// A validated window: the affine maps frame → axis targets and frame → plane height.
@@ -47,6 +64,9 @@ class Window {
  public:
   /// Validates a configuration; the error names the offending field.
   static Result<Window> make(const WindowConfig& c);
+  /// The calibration part of make(): each entry (field "calibration[i]"), then the determinant
+  /// (field "calibration"), against the bounds of WindowConfig.
+  static Result<bool> check_calibration(const std::array<double, 4>& m);
 
   /// Axis targets of one frame point, without drift.
   AxisNm at(double u, double v) const;

@@ -14,6 +14,8 @@ struct ModelProfile {
   std::array<LoopParams, 2> loops{};  ///< X, Y
   HceOptions hce{};                   ///< minor-loop split exponent
   std::string description;            ///< free text ("scanner S/N 1234 at 295 K")
+
+  friend bool operator==(const ModelProfile&, const ModelProfile&) = default;
 };
 
 }  // namespace spmscan::config

@@ -64,22 +64,11 @@ bool same_model(const Settings& a, const Settings& b) {
 }
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
-  const RasterConfig &f = a.frame, &g = b.frame;
-  return a.mode == b.mode && f.pixels_per_line == g.pixels_per_line && f.lines == g.lines &&
-         f.line_rate_hz == g.line_rate_hz && f.tip_speed_nm_s == g.tip_speed_nm_s &&
-         f.line_length_nm == g.line_length_nm && f.sample_rate_hz == g.sample_rate_hz &&
-         f.backward_speed_ratio == g.backward_speed_ratio && f.overscan == g.overscan &&
-         f.return_lines == g.return_lines && a.idle_speed_ratio == b.idle_speed_ratio &&
-         a.spiral_constant_linear_speed == b.spiral_constant_linear_speed &&
-         a.spiral_turns == b.spiral_turns && a.cycloid_radius == b.cycloid_radius;
+  return a == b;  // every member, the frame's included (defaulted operator==)
 }
 
 bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {
-  if (!(a.velocity_nm_s == b.velocity_nm_s) || a.table.size() != b.table.size()) return false;
-  for (std::size_t i = 0; i < a.table.size(); ++i) {
-    if (a.table[i].t_s != b.table[i].t_s || !(a.table[i].offset == b.table[i].offset)) return false;
-  }
-  return true;
+  return a == b;
 }
 
 Result<bool> check_limits(const Limits& l, const Limits& hard) {

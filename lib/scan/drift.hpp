@@ -13,6 +13,8 @@ namespace spmscan {
 struct DriftKnot {
   double t_s = 0.0;  ///< time since drift compensation started (s)
   AxisNm offset{};   ///< window offset at t_s, axis coordinates (nm)
+
+  friend bool operator==(const DriftKnot&, const DriftKnot&) = default;
 };
 
 /// The user's drift: a piecewise-linear table of offsets, continued at a constant velocity
@@ -21,6 +23,8 @@ struct DriftKnot {
 struct UserDriftConfig {
   AxisNm velocity_nm_s{};          ///< drift velocity after the last knot (nm/s per axis)
   std::vector<DriftKnot> table{};  ///< knots with strictly increasing t_s ≥ 0; may be empty
+
+  friend bool operator==(const UserDriftConfig&, const UserDriftConfig&) = default;
 };
 
 /// A validated user drift. Evaluation allocates nothing (the table is copied at make()).

@@ -25,6 +25,8 @@ struct RasterConfig {
   double backward_speed_ratio = 1.0;  ///< backward speed / forward speed (Nanonis' speed ratio)
   double overscan = 0.0;  ///< stroke beyond each end of the image line, a fraction of its length
   int return_lines = 2;   ///< strokes of the slow-axis return at the frame end, ≥ 1
+
+  friend bool operator==(const RasterConfig&, const RasterConfig&) = default;
 };
 
 /// The realized timing: sample counts are integers, so rates differ slightly from the request.

@@ -48,6 +48,8 @@ struct TrajectoryConfig {
   /// cycloid: circle radius in frame units (0 < r ≤ 1); the centre advances along u by
   /// 2/pixels_per_line per turn and the rows step along v as in the raster.
   double cycloid_radius = 0.1;
+
+  friend bool operator==(const TrajectoryConfig&, const TrajectoryConfig&) = default;
 };
 
 /// Where a generator stands; plain data so that a scan resumes across blocks.

@@ -19,7 +19,7 @@ TEST(EngineApply, OutOfRangeFrameIsRefusedNamingChannelAndOvershoot) {
   auto r = rig.engine->apply(s);
   ASSERT_FALSE(r.ok());
   const ParamError& e = r.error();
-  EXPECT_TRUE(engine::is_range_error(e));
+  EXPECT_EQ(e.kind, ErrorKind::kRange);
   EXPECT_EQ(e.field, "frame");
   EXPECT_NE(e.reason.find("X drive reaches "), std::string::npos) << e.message();
   EXPECT_NE(e.reason.find(" V above limits.x.max_V"), std::string::npos) << e.message();
@@ -46,6 +46,7 @@ TEST(EngineApply, TargetsOutsideTheCompensableRangeAreRefused) {
   auto r = rig.engine->apply(s);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "frame");
+  EXPECT_EQ(r.error().kind, ErrorKind::kRange);
   EXPECT_NE(r.error().reason.find("model.loops[1]"), std::string::npos) << r.error().message();
 }
 
@@ -63,7 +64,7 @@ TEST(EngineApply, InvalidFieldsAreNamedByTheirSettingsPath) {
   s = quick_settings();
   s.correction.slew_v_per_s = 5e4;  // faster than the channels may slew
   EXPECT_EQ(rig.engine->apply(s).error().field, "correction.slew_v_per_s");
-  EXPECT_FALSE(engine::is_range_error(rig.engine->apply(s).error()));
+  EXPECT_EQ(rig.engine->apply(s).error().kind, ErrorKind::kInvalid);
 }
 
 TEST(EngineApply, LoopChangeWhileScanningIsRefusedAndAcceptedWhenIdle) {
@@ -75,6 +76,7 @@ TEST(EngineApply, LoopChangeWhileScanningIsRefusedAndAcceptedWhenIdle) {
   auto r = rig.engine->apply(s);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "model.loops");
+  EXPECT_EQ(r.error().kind, ErrorKind::kBusy);
   EXPECT_NE(r.error().reason.find("model.loops cannot change while scanning"), std::string::npos);
   EXPECT_NE(r.error().reason.find("stop the scan first"), std::string::npos);
   EXPECT_EQ(rig.engine->settings().loops[0].a, 20.0);

@@ -157,8 +157,14 @@ TEST(DriftLimiter, RefusesAWindowThatDoesNotFit) {
   const auto r = DriftLimiter::make(c, w.box(1.0));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().field, "window.x");
+  EXPECT_EQ(r.error().kind, ErrorKind::kRange);  // valid values, a window too wide
+  EXPECT_EQ(DriftLimiter::axis_outside(c, w.box(1.0)), 0);
   EXPECT_NE(r.error().value.find("550"), std::string::npos) << r.error().message();
   EXPECT_TRUE(DriftLimiter::make(c, Window::make({.size_x_nm = 700.0}).value().box(1.0)).ok());
+  EXPECT_EQ(DriftLimiter::axis_outside(c, Window::make({.size_x_nm = 700.0}).value().box(1.0)), -1);
+  const Window tall = Window::make({.size_y_nm = 1200.0}).value();
+  EXPECT_EQ(DriftLimiter::axis_outside(c, tall.box(1.0)), 1);
+  EXPECT_EQ(DriftLimiter::make(c, tall.box(1.0)).error().field, "window.y");
 }
 
 TEST(DriftValidation, NamesTheField) {
@@ -194,6 +200,9 @@ TEST(DriftValidation, NamesTheField) {
     const auto l = DriftLimiter::make(k.c, w.box(1.0));
     ASSERT_FALSE(l.ok()) << k.field;
     EXPECT_EQ(l.error().field, k.field);
+    // Only the window's fit is a range refusal; the rest are invalid values.
+    EXPECT_EQ(l.error().kind,
+              std::string(k.field) == "window.x" ? ErrorKind::kRange : ErrorKind::kInvalid);
     EXPECT_FALSE(l.error().allowed.empty());
   }
 }

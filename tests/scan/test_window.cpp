@@ -254,3 +254,24 @@ TEST(Window, ValidationNamesTheField) {
 
 }  // namespace
 }  // namespace spmscan
+
+namespace spmscan {
+namespace {
+
+// The calibration rule has one home (Window::check_calibration, WindowConfig's bounds): make()
+// and the daemon's codec both apply it.
+TEST(WindowCalibration, RuleAndBoundsAreWindowConfigs) {
+  EXPECT_TRUE(Window::check_calibration({1.02, 0.03, -0.01, 0.98}).ok());
+  const auto mirror = Window::check_calibration({-1.0, 0.0, 0.0, 1.0});
+  ASSERT_FALSE(mirror.ok());
+  EXPECT_EQ(mirror.error().field, "calibration");
+  EXPECT_FALSE(Window::check_calibration({0.3, 0.0, 0.0, 0.3}).ok());  // det 0.09 < 0.1
+  EXPECT_TRUE(Window::check_calibration({0.32, 0.0, 0.0, 0.32}).ok());  // det 0.1024
+  EXPECT_EQ(Window::check_calibration({1.0, 0.0, 0.0, 10.5}).error().field, "calibration[3]");
+  WindowConfig c;
+  c.calibration = {-1.0, 0.0, 0.0, 1.0};
+  EXPECT_EQ(Window::make(c).error().field, "calibration");
+}
+
+}  // namespace
+}  // namespace spmscan

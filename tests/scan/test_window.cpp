@@ -265,7 +265,7 @@ TEST(WindowCalibration, RuleAndBoundsAreWindowConfigs) {
   const auto mirror = Window::check_calibration({-1.0, 0.0, 0.0, 1.0});
   ASSERT_FALSE(mirror.ok());
   EXPECT_EQ(mirror.error().field, "calibration");
-  EXPECT_FALSE(Window::check_calibration({0.3, 0.0, 0.0, 0.3}).ok());  // det 0.09 < 0.1
+  EXPECT_FALSE(Window::check_calibration({0.3, 0.0, 0.0, 0.3}).ok());   // det 0.09 < 0.1
   EXPECT_TRUE(Window::check_calibration({0.32, 0.0, 0.0, 0.32}).ok());  // det 0.1024
   EXPECT_EQ(Window::check_calibration({1.0, 0.0, 0.0, 10.5}).error().field, "calibration[3]");
   WindowConfig c;

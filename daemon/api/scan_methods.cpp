@@ -3,6 +3,7 @@
 
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
+#include "scan/window.hpp"
 
 namespace spmscan::api {
 
@@ -21,7 +22,7 @@ void add_command(rpc::Server& server, Context& ctx, const std::string& name,
       [command](const json& params, Context& c) {
         params_of(params).finish();
         auto r = (c.engine.*command)();
-        if (!r) refused(r.error());
+        if (!r) throw rpc::to_rpc_error(r.error());
         return json(true);
       },
       method_class);
@@ -52,8 +53,8 @@ json move_to(const json& params, Context& c) {
   engine::MoveRequest m;
   config::required(f, "x_nm", "a number (sample x, nm)");
   config::required(f, "y_nm", "a number (sample y, nm)");
-  f.number("x_nm", m.x_nm, -1e9, 1e9, "nm");
-  f.number("y_nm", m.y_nm, -1e9, 1e9, "nm");
+  f.number("x_nm", m.x_nm, -kMaxNm, kMaxNm, "nm");
+  f.number("y_nm", m.y_nm, -kMaxNm, kMaxNm, "nm");
   f.positive("speed_nm_s", m.speed_nm_s, 1e12, "nm/s");
   double approach_deg = 0;
   f.number("approach_deg", approach_deg, -360, 360, "°");
@@ -63,13 +64,10 @@ json move_to(const json& params, Context& c) {
   f.finish();
   auto r = c.engine.move_to(m);
   if (!r) {
+    ParamError e = r.error();
     // The engine names x_nm when the path leaves the compensable range of the loops.
-    if (r.error().field == "x_nm") {
-      ParamError e = r.error();
-      e.field = "/x_nm";
-      throw rpc::to_rpc_error(e, rpc::code::kRange);
-    }
-    refused(r.error());
+    if (e.kind == ErrorKind::kRange) e.field = "/x_nm";
+    throw rpc::to_rpc_error(e);
   }
   return json(true);
 }

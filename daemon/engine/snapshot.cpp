@@ -64,22 +64,11 @@ bool same_model(const Settings& a, const Settings& b) {
 }
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
-  const RasterConfig &f = a.frame, &g = b.frame;
-  return a.mode == b.mode && f.pixels_per_line == g.pixels_per_line && f.lines == g.lines &&
-         f.line_rate_hz == g.line_rate_hz && f.tip_speed_nm_s == g.tip_speed_nm_s &&
-         f.line_length_nm == g.line_length_nm && f.sample_rate_hz == g.sample_rate_hz &&
-         f.backward_speed_ratio == g.backward_speed_ratio && f.overscan == g.overscan &&
-         f.return_lines == g.return_lines && a.idle_speed_ratio == b.idle_speed_ratio &&
-         a.spiral_constant_linear_speed == b.spiral_constant_linear_speed &&
-         a.spiral_turns == b.spiral_turns && a.cycloid_radius == b.cycloid_radius;
+  return a == b;  // every member, the frame's included (defaulted operator==)
 }
 
 bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {
-  if (!(a.velocity_nm_s == b.velocity_nm_s) || a.table.size() != b.table.size()) return false;
-  for (std::size_t i = 0; i < a.table.size(); ++i) {
-    if (a.table[i].t_s != b.table[i].t_s || !(a.table[i].offset == b.table[i].offset)) return false;
-  }
-  return true;
+  return a == b;
 }
 
 Result<bool> check_limits(const Limits& l, const Limits& hard) {
@@ -115,6 +104,7 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     return bad("z_volts_per_nm", s.z_volts_per_nm, "−1000 … 1000 V/nm");
 
   HceOptions opt = s.hce;
+  if (auto ok = check_options(opt); !ok) return under("model.hce", ok.error());
   std::array<Result<HceAxis>, 2> axes{ParamError{}, ParamError{}};
   std::array<LinearGain, 2> linear{};
   for (int i = 0; i < 2; ++i) {
@@ -122,11 +112,7 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     auto loop = Loop::make(s.loops[i]);
     if (!loop) return under(at, loop.error());
     axes[i] = HceAxis::make(loop.value(), opt);
-    if (!axes[i]) {
-      ParamError e = axes[i].error();
-      // HceAxis names the options' fields bare; the loop's fields go under the loop.
-      return under(e.field == "minor_split_exponent" ? std::string("model.hce") : at, e);
-    }
+    if (!axes[i]) return under(at, axes[i].error());  // the options passed above
     const LoopParams& p = s.loops[i];
     linear[i] = {p.x0, p.y0, p.bx / p.by};
   }
@@ -154,8 +140,8 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
   const DriftLimitsConfig dl{hx.y_min(), hx.y_max(), hy.y_min(), hy.y_max(), 0.0};
   auto limiter = DriftLimiter::make(dl, box);
   if (!limiter) {
-    ParamError e = limiter.error();
-    const bool x_axis = e.field == "window.x";
+    ParamError e = limiter.error();  // kind kRange: the frame does not fit the loops
+    const bool x_axis = DriftLimiter::axis_outside(dl, box) == 0;
     e.field = "frame";
     e.reason = std::string(x_axis ? "X" : "Y") +
                " targets leave the compensable range of model.loops[" + (x_axis ? "0" : "1") +

@@ -13,6 +13,8 @@ namespace spmscan {
 struct DriftKnot {
   double t_s = 0.0;  ///< time since drift compensation started (s)
   AxisNm offset{};   ///< window offset at t_s, axis coordinates (nm)
+
+  friend bool operator==(const DriftKnot&, const DriftKnot&) = default;
 };
 
 /// The user's drift: a piecewise-linear table of offsets, continued at a constant velocity
@@ -21,6 +23,8 @@ struct DriftKnot {
 struct UserDriftConfig {
   AxisNm velocity_nm_s{};          ///< drift velocity after the last knot (nm/s per axis)
   std::vector<DriftKnot> table{};  ///< knots with strictly increasing t_s ≥ 0; may be empty
+
+  friend bool operator==(const UserDriftConfig&, const UserDriftConfig&) = default;
 };
 
 /// A validated user drift. Evaluation allocates nothing (the table is copied at make()).
@@ -69,8 +73,12 @@ struct DriftLimitsConfig {
 class DriftLimiter {
  public:
   /// Limits for a window whose targets span `window` (Window::box over the raster's extent);
-  /// fails, naming the axis, when that window does not fit the range minus the margin.
+  /// fails, naming the axis, when that window does not fit the range minus the margin (kind
+  /// ErrorKind::kRange: the values are valid, the window is too wide for the range).
   static Result<DriftLimiter> make(const DriftLimitsConfig& c, const AxisBox& window);
+  /// The first axis (0: X, 1: Y) whose window targets leave its range minus the margin, −1 when
+  /// both fit: the axis make() names.
+  static int axis_outside(const DriftLimitsConfig& c, const AxisBox& window);
 
   /// Sums the components and saturates the sum per axis.
   DriftStatus apply(const DriftComponents& c) const;

@@ -2,14 +2,13 @@
 #include "drivers/fifo_clock.hpp"
 
 #include <cmath>
-#include <ctime>
+
+#include "rt/clock.hpp"
 
 namespace spmscan {
 
 std::int64_t FifoClock::monotonic_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  return rt::now_ns();
 }
 
 void FifoClock::configure(double sample_rate_hz, std::uint32_t fifo_samples) {

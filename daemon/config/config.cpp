@@ -39,6 +39,7 @@ void read_setup(const json& j, engine::EngineSetup& s) {
   f.size("stack_bytes", s.stack_bytes, 64 * 1024, 8 * 1024 * 1024);
   f.number("heartbeat_timeout_s", s.heartbeat_timeout_s, 0.01, 60, "s");
   f.number("underrun_fault_s", s.underrun_fault_s, 1e-4, 10, "s");
+  f.boolean("stage_timing", s.stage_timing);
   f.finish();
   // A period must hold a whole number of samples for the blocks to tile time exactly.
   const double per_period = s.sample_rate_hz * s.period_s;

@@ -2,8 +2,6 @@
 // (clock, lead, overruns, driver, status).
 #include "engine/engine.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -14,6 +12,8 @@
 #include "engine/rt_thread.hpp"
 #include "engine/snapshot.hpp"
 #include "model/param_check.hpp"
+#include "rt/clock.hpp"
+#include "rt/latency_histogram.hpp"
 #include "rt/seqlock.hpp"
 #include "rt/spsc_ring.hpp"
 #include "rt/triple_buffer.hpp"
@@ -29,21 +29,7 @@ constexpr std::size_t kCommandRing = 64;
 constexpr std::size_t kEventRing = 1024;
 constexpr std::size_t kCommandsPerPeriod = 16;
 
-std::int64_t mono_ns() {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
-void add_ns(timespec* t, std::int64_t ns) {
-  const std::int64_t total = t->tv_nsec + ns;
-  t->tv_sec += total / 1000000000;
-  t->tv_nsec = total % 1000000000;
-}
-
-std::int64_t ts_ns(const timespec& t) {
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000 + t.tv_nsec;
-}
+using rt::now_ns;
 
 Result<bool> check_setup(const EngineSetup& s, const DriverInfo& info) {
   if (!within(s.sample_rate_hz, 1e3, 2e5))
@@ -90,16 +76,25 @@ bool is_range_error(const ParamError& e) {
 
 struct Engine::Impl {
   Impl(const EngineSetup& st, Driver& d, const DriverInfo& i, const Limits& h, Snapshot first)
-      : setup(st), driver(d), info(i), hard(h), settings(first.settings), snaps(first) {}
+      : setup(st),
+        driver(d),
+        info(i),
+        hard(h),
+        settings(first.settings),
+        ranges{compensable(first)},
+        snaps(first) {}
 
   void loop();
   void begin_periods(bool sched_fifo);  // resets the period state before the first period
   /// One RT period woken at `now` for `deadline` (ns): commands, render, write, status.
   /// Returns the periods missed (now − deadline ≥ one period), which the caller skips.
   std::int64_t period(std::int64_t now, std::int64_t deadline);
-  std::int64_t clock_now() const;
-  Result<bool> activate();  // the driver's activate() and a fresh report; the error names it  //
-                            // CLOCK_MONOTONIC, or the simulated clock when offline
+  std::int64_t wake(std::int64_t now, std::int64_t deadline);  // latency, overruns: missed
+  void take_inputs();                                          // estop, snapshot, commands
+  void write_block(std::int64_t now);                          // render, write, account
+  void publish();                                              // status, page, events
+  std::int64_t clock_now() const;  // CLOCK_MONOTONIC, or the simulated clock when offline
+  Result<bool> activate();         // the driver's activate() and a fresh report; the error names it
   State effective_state(const Status& s) const;
   Result<bool> send(const Command& c, State expect);
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
@@ -109,6 +104,16 @@ struct Engine::Impl {
   DriverInfo info;
   Limits hard;
   Settings settings;
+  // The compensable target range [y_min, y_max] of each axis of the snapshot in use (move_to
+  // checks against it instead of building the loops again); guarded by settings_mu.
+  struct AxisRange {
+    double lo, hi;
+  };
+  static std::array<AxisRange, 2> compensable(const Snapshot& s) {
+    return {AxisRange{s.hce[0].y_min(), s.hce[0].y_max()},
+            AxisRange{s.hce[1].y_min(), s.hce[1].y_max()}};
+  }
+  std::array<AxisRange, 2> ranges;
   std::uint64_t version = 1, drift_generation = 0, loops_generation = 0;
   std::mutex api_mu;  // serializes apply() callers (non-RT threads only)
   // Guards `settings` for readers beside apply(): held for a copy, never during the check.
@@ -122,6 +127,7 @@ struct Engine::Impl {
   std::atomic<bool> estop{false};
   rt::SpscRing<Event> events{kEventRing};
   rt::Seqlock<Status> status;
+  rt::LatencyHistogram wake_latency;  // written by the period loop only
   std::unique_ptr<Renderer> renderer;
   OutputPage page;  // the persisted outputs (unmapped when none)
   std::optional<std::array<double, 3>> initial_outputs;
@@ -163,37 +169,44 @@ void Engine::Impl::loop() {
   timespec next;
   clock_gettime(CLOCK_MONOTONIC, &next);
   while (!quit.load(std::memory_order_acquire)) {
-    add_ns(&next, period_ns);
+    rt::add_ns(&next, period_ns);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
     }
     // Skip the missed periods: the next deadline lies ahead.
-    add_ns(&next, period(mono_ns(), ts_ns(next)) * period_ns);
+    rt::add_ns(&next, period(now_ns(), rt::to_ns(next)) * period_ns);
   }
 }
 
 std::int64_t Engine::Impl::clock_now() const {
-  return offline ? offline_ns : mono_ns();
+  return offline ? offline_ns : now_ns();
 }
 
 std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
+  const std::int64_t missed = wake(now, deadline);
+  take_inputs();
+  write_block(now);
+  publish();
+  return missed;
+}
+
+// The wake-up latency and the periods missed since the deadline.
+std::int64_t Engine::Impl::wake(std::int64_t now, std::int64_t deadline) {
+  Status& st = renderer->status();
+  const std::int64_t late = std::max<std::int64_t>(0, now - deadline);
+  wake_latency.record(late);
+  st.wake_latency_max_us =
+      std::max<std::uint32_t>(st.wake_latency_max_us, static_cast<std::uint32_t>(late / 1000));
+  if (late < period_ns) return 0;
+  const std::int64_t missed = late / period_ns;
+  st.overruns += static_cast<std::uint64_t>(missed);
+  events.try_push({Event::Kind::kOverrun, renderer->state(), st.fault, st.frame, st.heartbeat});
+  return missed;
+}
+
+// What the API thread sent: the emergency stop, a new snapshot, commands.
+void Engine::Impl::take_inputs() {
   Renderer& r = *renderer;
   Status& st = r.status();
-  const double fs = setup.sample_rate_hz;
-  const std::int64_t late = std::max<std::int64_t>(0, now - deadline);
-  const auto late_us = static_cast<std::uint64_t>(late / 1000);
-  int bin = 0;
-  while (bin + 1 < kLatencyBins && (late_us >> (bin + 1)) != 0)
-    ++bin;
-  ++st.wake_latency_hist[bin];
-  st.wake_latency_max_us =
-      std::max<std::uint32_t>(st.wake_latency_max_us, static_cast<std::uint32_t>(late_us));
-  std::int64_t missed = 0;
-  if (late >= period_ns) {
-    missed = late / period_ns;
-    st.overruns += static_cast<std::uint64_t>(missed);
-    events.try_push({Event::Kind::kOverrun, r.state(), st.fault, st.frame, st.heartbeat});
-  }
-
   if (estop.exchange(false, std::memory_order_acq_rel)) r.fault(Fault::kEmergencyStop);
   if (snaps.update()) r.use(snaps.read());
   Command c;
@@ -201,13 +214,19 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
     if (!r.command(c)) ++st.commands_refused;
     ++st.commands_done;
   }
+}
 
+// Renders what the driver lacks of the lead and writes it; accounts the samples it lacked.
+void Engine::Impl::write_block(std::int64_t now) {
+  Renderer& r = *renderer;
+  Status& st = r.status();
   // Samples the output lacked: the time since the last write minus what it left queued,
   // judged when the driver is found dry and when it says so (kUnderrun).
   auto account_lost = [&](std::int64_t t) {
     if (written_at == 0) return;
-    const double lost = std::floor(static_cast<double>(t - written_at) * 1e-9 * fs -
-                                   static_cast<double>(queued_after));
+    const double lost =
+        std::floor(static_cast<double>(t - written_at) * 1e-9 * setup.sample_rate_hz -
+                   static_cast<double>(queued_after));
     if (lost >= 1.0) r.output_lost(static_cast<std::uint64_t>(lost), fault_samples);
     written_at = t;
     queued_after = 0;
@@ -218,12 +237,14 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
   if (fifo > 0) want = std::min<std::size_t>(want, fifo > queued ? fifo - queued : 0);
   OutputBlock block;
   const std::size_t n = r.render(want, &block);
-  const std::int64_t t0 = clock_now();
+  const std::int64_t t0 = setup.stage_timing ? clock_now() : 0;
   const DriverCode code = n > 0 ? driver.write(block) : DriverCode::kOk;
-  const std::int64_t t1 = clock_now();
-  const auto d = static_cast<std::uint32_t>(std::min<std::int64_t>(t1 - t0, 0xFFFFFFFF));
-  st.stage_last.driver_ns = d;
-  st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
+  if (setup.stage_timing) {
+    const auto d = static_cast<std::uint32_t>(std::min<std::int64_t>(clock_now() - t0, 0xFFFFFFFF));
+    st.stage_last.driver_ns = d;
+    st.stage_max.driver_ns = std::max(st.stage_max.driver_ns, d);
+  }
+  const std::int64_t t1 = code == DriverCode::kUnderrun ? clock_now() : 0;
   if (code == DriverCode::kUnderrun) account_lost(t1);
   r.driver_result(code, setup.lead_periods);
   // What the output holds from `now` on: the samples queued then plus the block (or, after an
@@ -237,8 +258,13 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
     written_at = now;
     queued_after = queued + (code == DriverCode::kOk ? static_cast<std::uint32_t>(n) : 0);
   }
+}
+
+// Publishes the period's status (seqlock and output page) and hands the events on.
+void Engine::Impl::publish() {
+  Renderer& r = *renderer;
+  Status& st = r.status();
   st.has_true_position = driver.true_position(&st.true_x_nm, &st.true_y_nm);
-  st.state = r.state();
   ++st.heartbeat;
   status.store(st);
   page.store(st);
@@ -246,7 +272,6 @@ std::int64_t Engine::Impl::period(std::int64_t now, std::int64_t deadline) {
     events.try_push(e);  // a full ring drops the event: the RT thread never waits
   r.clear_events();
   is_ready.store(true, std::memory_order_release);
-  return missed;
 }
 
 State Engine::Impl::effective_state(const Status& s) const {
@@ -423,8 +448,8 @@ void Engine::shutdown(double timeout_s) {
     for (std::size_t k = 0; k < periods && !parked(); ++k)
       step(1);
   } else {
-    const std::int64_t end = mono_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
-    while (mono_ns() < end && !parked())
+    const std::int64_t end = now_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+    while (now_ns() < end && !parked())
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     m.quit.store(true, std::memory_order_release);
     pthread_join(m.thread, nullptr);
@@ -474,6 +499,7 @@ Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_
   {
     std::lock_guard sl(settings_mu);
     settings = snap->settings;
+    ranges = compensable(snap.value());
   }
   hard = hard_limits;
   return version;
@@ -554,7 +580,13 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
     return state_error(st, "idle or paused",
                        "move.to is refused while scanning or moving: pause or stop first");
   }
-  const Settings s = settings();
+  Settings s;
+  std::array<Impl::AxisRange, 2> range;
+  {
+    std::lock_guard sl(m.settings_mu);
+    s = m.settings;
+    range = m.ranges;
+  }
   auto win = Window::make(s.window);
   PointMoveConfig pc{{r.x_nm, r.y_nm}, {r.x_nm, r.y_nm}, r.speed_nm_s,          r.approach_rad,
                      r.approach_nm,    r.settle_s,       m.setup.sample_rate_hz};
@@ -562,18 +594,13 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
   if (!pm) return pm.error();
   // The path's box (approach start and target) must map into the compensable range.
   const AxisBox b = pm->box();
-  // The compensable range y0 ± by of each loop's inverse (HceAxis::y_min/y_max), without
-  // building the whole HCE, whose drive extremes scan 8k samples.
-  auto hx = HceInverse::make(Loop::make(s.loops[0]).value());
-  auto hy = HceInverse::make(Loop::make(s.loops[1]).value());
-  auto outside = [](const HceInverse& h, double t) {
-    return t < h.y0() - h.by() || t > h.y0() + h.by();
-  };
+  // The compensable range of each axis of the snapshot in use (HceAxis::y_min/y_max).
+  auto outside = [](const Impl::AxisRange& a, double t) { return t < a.lo || t > a.hi; };
   for (double x : {b.x_min, b.x_max}) {
     for (double y : {b.y_min, b.y_max}) {
       const AxisNm t = win->axis_at_sample({x, y});
       const double tx = t.x + now.drift.applied.x, ty = t.y + now.drift.applied.y;
-      if (outside(*hx, tx) || outside(*hy, ty)) {
+      if (outside(range[0], tx) || outside(range[1], ty)) {
         return ParamError{"x_nm", check::num(r.x_nm) + ", y_nm = " + check::num(r.y_nm),
                           "a point whose path stays in the compensable range",
                           "the path reaches axis targets (" + check::num(tx) + ", " +
@@ -606,12 +633,16 @@ Status Engine::status() const {
   return impl_->status.load();
 }
 
+rt::LatencyCounts Engine::wake_latency() const {
+  return impl_->wake_latency.read();
+}
+
 bool Engine::alive() const {
   const Impl& m = *impl_;
   if (!m.running) return false;
   if (m.offline) return true;  // the caller runs the periods: nothing can stall them
   const std::uint64_t hb = m.status.load().heartbeat;
-  const std::int64_t now = mono_ns();
+  const std::int64_t now = now_ns();
   std::lock_guard lock(m.alive_mu);
   if (hb != m.seen_heartbeat || m.seen_at_ns == 0) {
     m.seen_heartbeat = hb;

@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "drivers/driver.hpp"
+#include "engine/frame_range.hpp"
 #include "engine/output_page.hpp"
-#include "engine/pipeline.hpp"
 #include "engine/settings.hpp"
 #include "engine/status.hpp"
+#include "engine/types.hpp"
 #include "model/result.hpp"
+#include "rt/latency_histogram.hpp"
 
 namespace spmscan::engine {
 
@@ -25,15 +27,6 @@ struct RtReport {
   bool memory_locked = false;
   std::string sched_reason;   ///< empty when granted
   std::string memory_reason;  ///< empty when granted
-};
-
-/// Parameters of a vector move (move.to), sample coordinates.
-struct MoveRequest {
-  double x_nm = 0, y_nm = 0;  ///< target
-  double speed_nm_s = 1000;   ///< tip speed
-  double approach_rad = 0;    ///< direction of the final approach
-  double approach_nm = 50;    ///< length of the final approach
-  double settle_s = 0;        ///< hold after arrival for creep to settle
 };
 
 /// True for the errors of apply() that say a frame does not fit the drive or compensable range
@@ -115,6 +108,8 @@ class Engine {
 
   /// The latest status (seqlock copy; never blocks the RT thread).
   Status status() const;
+  /// The RT thread's wake-up latency since start, in 1 µs bins (a copy; never blocks it).
+  rt::LatencyCounts wake_latency() const;
   /// True while the RT thread's heartbeat advanced within setup.heartbeat_timeout_s.
   bool alive() const;
   /// True once the first RT period completed with the driver active (READY=1).
@@ -124,14 +119,7 @@ class Engine {
   std::string driver_error() const;       ///< the driver's last_error() (why kDriverError)
   const EngineSetup& setup() const;       ///< the fixed setup
 
-  /// One RT event for the API thread's log.
-  struct Event {
-    enum class Kind : std::uint8_t { kStateChanged, kFaultLatched, kFrameDone, kOverrun } kind;
-    State state;              ///< the state after the event
-    Fault fault;              ///< the latched fault (kNone when none)
-    std::uint64_t frame;      ///< frames completed since scan.start
-    std::uint64_t heartbeat;  ///< RT period of the event
-  };
+  using Event = engine::Event;  ///< one RT event for the API thread's log (engine/types.hpp)
   /// An event from the RT thread (fault latched, frame completed, state changed), drained by
   /// the API thread for logging; false when none is pending.
   bool poll_event(Event* e);

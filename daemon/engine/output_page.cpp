@@ -16,6 +16,8 @@
 
 #include <boost/crc.hpp>
 
+#include "rt/clock.hpp"
+
 namespace spmscan::engine {
 namespace {
 
@@ -48,12 +50,6 @@ std::uint32_t crc_of(const Layout& l) {
   boost::crc_32_type crc;
   crc.process_bytes(&l, offsetof(Layout, crc));
   return crc.checksum();
-}
-
-std::int64_t clock_ns(clockid_t id) {
-  timespec ts;
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
 Layout layout_of(const PageRecord& r, std::uint64_t sequence) {
@@ -262,7 +258,7 @@ void OutputPage::begin(const Status& s) {
   self_ = PageRecord{};
   self_.pid = static_cast<std::uint64_t>(getpid());
   self_.boot = this_boot_id();
-  self_.started_unix_ns = clock_ns(CLOCK_REALTIME);
+  self_.started_unix_ns = rt::now_ns(CLOCK_REALTIME);
   const Layout first = layout_of(self_, 0);
   std::memcpy(base_, &first, kHeaderBytes);  // magic, version, size, sequence 0
   write(s, false);
@@ -281,8 +277,8 @@ void OutputPage::close_clean(const Status& s) {
 void OutputPage::write(const Status& s, bool clean) noexcept {
   PageRecord r = self_;
   r.heartbeat = s.heartbeat;
-  r.mono_ns = clock_ns(CLOCK_MONOTONIC);  // the vDSO: no system call
-  r.unix_ns = clock_ns(CLOCK_REALTIME);
+  r.mono_ns = rt::now_ns(CLOCK_MONOTONIC);  // the vDSO: no system call
+  r.unix_ns = rt::now_ns(CLOCK_REALTIME);
   r.state = s.state;
   r.fault = s.fault;
   r.volts = s.output_V;

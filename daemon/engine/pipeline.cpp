@@ -1,10 +1,8 @@
-// pipeline.cpp: the window, linear, cross-fade, plane and limits stages.
+// pipeline.cpp: the window, linear, cross-fade, plane and limits stages, and the slew rule.
 #include "engine/pipeline.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <string>
 
 namespace spmscan::engine {
 
@@ -39,6 +37,16 @@ double crossfade(std::span<const double> comp, std::span<const double> lin, doub
   return w;
 }
 
+void compensated_drive(const LinearGain& g, std::span<const double> y, std::span<const double> comp,
+                       std::span<double> out) {
+  const std::size_t n = std::min({y.size(), comp.size(), out.size()});
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c = comp[i];
+    // 1·c + 0·lin: only a zero c can take the sign of 0·lin (lin = x0 + (y − y0)·bx/by).
+    out[i] = c != 0.0 ? c : c + 0.0 * (g.x0 + (y[i] - g.y0) * g.v_per_nm);
+  }
+}
+
 void plane_drive(const Window& w, double gain, std::span<const double> u, std::span<const double> v,
                  std::span<double> z) {
   w.plane(u, v, z);
@@ -61,8 +69,40 @@ bool slew_towards(double* cur, double target, double max_step) {
   return false;
 }
 
+bool slew_point(AxisNm* cur, AxisNm target, double max_step) {
+  const double dx = target.x - cur->x, dy = target.y - cur->y;
+  const double d = std::hypot(dx, dy);
+  if (d <= max_step) {
+    *cur = target;
+    return false;
+  }
+  cur->x += dx * (max_step / d);
+  cur->y += dy * (max_step / d);
+  return true;
+}
+
+namespace {
+
+// True when no sample of v needs the limits stage: all within [lo, hi] (NaN is not) and no step
+// from the one before (the first from prev) beyond max_step. A branch-free pass that vectorizes.
+bool within_limits(std::span<const double> v, double lo, double hi, double max_step, double prev) {
+  bool ok = true;
+  double p = prev;
+  for (const double x : v) {
+    ok &= (x >= lo) & (x <= hi) & (std::abs(x - p) <= max_step);
+    p = x;
+  }
+  return ok;
+}
+
+}  // namespace
+
 LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_step, double* prev) {
   LimitStats st;
+  if (within_limits(v, lo, hi, max_step, *prev)) {  // every sample passes unchanged
+    if (!v.empty()) *prev = v.back();
+    return st;
+  }
   double p = *prev;
   for (double& x : v) {
     if (x < lo || x > hi || std::isnan(x)) {

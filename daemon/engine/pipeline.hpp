@@ -1,13 +1,12 @@
-// pipeline.hpp: the per-block stages as plain functions over spans — the same code renders a
-// frame offline (range check reference, benchmarks) and runs in the RT thread.
+// pipeline.hpp: the RT stages — the per-block kernels as plain functions over spans, and the
+// slew rule — the same code renders a frame offline (range check reference, benchmarks) and runs
+// in the RT thread. The API thread's range check is frame_range.hpp.
 #pragma once
 
 #include <cstdint>
 #include <span>
 
-#include "engine/frame_range.hpp"
 #include "engine/snapshot.hpp"
-#include "model/result.hpp"
 #include "scan/window.hpp"
 
 namespace spmscan::engine {
@@ -28,6 +27,11 @@ void linear_drive(const LinearGain& g, std::span<const double> y, std::span<doub
 double crossfade(std::span<const double> comp, std::span<const double> lin, double w, double target,
                  double step, std::span<double> out);
 
+/// crossfade() settled on the compensated drive (w = target = 1), bit for bit, without the
+/// linear drive's pass: out[i] = comp[i] + 0·lin[i], i.e. comp[i] but for the sign of a zero.
+void compensated_drive(const LinearGain& g, std::span<const double> y, std::span<const double> comp,
+                       std::span<double> out);
+
 /// Z stage: z[i] = gain·plane(u[i], v[i]) (V), the sample plane under the frame point.
 void plane_drive(const Window& w, double gain, std::span<const double> u, std::span<const double> v,
                  std::span<double> z);
@@ -43,7 +47,10 @@ struct LimitStats {
 /// never steps by more than max_step, whatever the stages before did.
 LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_step, double* prev);
 
-/// Moves *cur towards target by at most max_step; true while it had to limit.
+/// Moves *cur towards target by at most max_step; true while it had to limit. The one slew
+/// rule: outputs, limits, cross-fade weight and window sizes all move by it.
 bool slew_towards(double* cur, double target, double max_step);
+/// The same for a point, along the straight line (window centre, drift offset).
+bool slew_point(AxisNm* cur, AxisNm target, double max_step);
 
 }  // namespace spmscan::engine

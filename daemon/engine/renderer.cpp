@@ -2,27 +2,17 @@
 // and the pipeline they drive, block by block.
 #include "engine/renderer.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 
 #include "engine/pipeline.hpp"
+#include "rt/clock.hpp"
 
 namespace spmscan::engine {
 namespace {
 
-// Moves the point *cur towards target by at most max_step along the straight line.
-bool slew_point(AxisNm* cur, AxisNm target, double max_step) {
-  const double dx = target.x - cur->x, dy = target.y - cur->y;
-  const double d = std::hypot(dx, dy);
-  if (d <= max_step) {
-    *cur = target;
-    return false;
-  }
-  cur->x += dx * (max_step / d);
-  cur->y += dy * (max_step / d);
-  return true;
+bool driving(State s) {
+  return s == State::kApproach || s == State::kScanning || s == State::kMoving;
 }
 
 bool same_window(const WindowConfig& a, const WindowConfig& b) {
@@ -40,6 +30,7 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
       snap_(&initial),
       cap_(std::max<std::size_t>(capacity, 1)),
       hce_(initial.hce),
+      tables_(2),
       corr_{initial.correction, initial.correction},
       traj_(initial.trajectory),
       wcfg_(initial.window.config()),
@@ -50,6 +41,8 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
   for (auto& b : volts_)
     b.assign(cap_, 0.0);
   tags_.assign(cap_, RasterTag{0, kNoPixel, 0});
+  for (int i = 0; i < 2; ++i)
+    hce_[i].copy_rt(initial.hce[i], &tables_[i]);
   for (int c = 0; c < 3; ++c) {
     const ChannelLimits& l = initial.settings.limits.channel[c];
     out_[c] = l.park_V;
@@ -58,28 +51,20 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
   }
   blend_ = initial.settings.hce_enabled ? 1.0 : 0.0;
   drift_generation_ = initial.drift_generation;
-  status_.settings_version = initial.version;
-  status_.hce_enabled = initial.settings.hce_enabled;
-  status_.hce_blend = static_cast<float>(blend_);
-  status_.output_V = out_;
+  publish_status();
 }
 
 void Renderer::start_from(const std::array<double, 3>& volts, bool amplifier_enable) {
-  bool parked = true;
-  for (int c = 0; c < 3; ++c) {
-    out_[c] = volts[c];
-    parked = parked && out_[c] == snap_->settings.limits.channel[c].park_V;
+  out_ = volts;
+  if (!at_park()) {
+    if (amplifier_enable) set_state(State::kParking);
+    enable_ = amplifier_enable;
   }
-  status_.output_V = out_;
-  status_.parked = parked;
-  if (parked) return;
-  if (amplifier_enable) set_state(State::kParking);
-  status_.amplifier_enable = amplifier_enable;
+  publish_status();
 }
 
 void Renderer::use(const Snapshot& s) {
   snap_ = &s;
-  status_.settings_version = s.version;
   if (s.drift_generation != drift_generation_) {  // new drift settings: their clock restarts
     drift_generation_ = s.drift_generation;
     drift_epoch_ = sample_;
@@ -87,19 +72,22 @@ void Renderer::use(const Snapshot& s) {
 }
 
 bool Renderer::drives() const {
-  return state_ == State::kApproach || state_ == State::kScanning || state_ == State::kMoving;
+  return driving(state_);
+}
+
+bool Renderer::at_park() const {
+  for (int c = 0; c < 3; ++c)
+    if (out_[c] != snap_->settings.limits.channel[c].park_V) return false;
+  return true;
 }
 
 void Renderer::set_state(State s) {
   if (s == state_) return;
   state_ = s;
-  status_.state = s;
-  if (s == State::kIdle || s == State::kFault) status_.amplifier_enable = false;
-  status_.resumable = s == State::kPaused && resumable_;
-  event(Engine::Event::Kind::kStateChanged);
+  event(Event::Kind::kStateChanged);
 }
 
-void Renderer::event(Engine::Event::Kind k) {
+void Renderer::event(Event::Kind k) {
   if (n_events_ == events_.size()) return;  // the API thread is behind: drop, never block
   events_[n_events_++] = {k, state_, fault_, status_.frame, status_.heartbeat};
 }
@@ -107,32 +95,27 @@ void Renderer::event(Engine::Event::Kind k) {
 void Renderer::fault(Fault f) {
   if (state_ == State::kFault) return;
   fault_ = f;
-  status_.fault = f;
   memory_valid_ = false;
   resumable_ = false;
   move_pending_ = false;
   set_state(State::kFault);
-  event(Engine::Event::Kind::kFaultLatched);
+  event(Event::Kind::kFaultLatched);
 }
 
 void Renderer::driver_result(DriverCode c, int queue_full_limit) {
   if (c != DriverCode::kOk && c != DriverCode::kUnderrun) {  // the block was not output
     out_ = out_before_;
-    bool parked = true;
-    for (int k = 0; k < 3; ++k)
-      parked = parked && out_[k] == snap_->settings.limits.channel[k].park_V;
-    if (state_ == State::kIdle && !parked) set_state(State::kParking);
-    status_.output_V = out_;
-    status_.parked = parked;
-    status_.state = state_;
+    if (state_ == State::kIdle && !at_park()) set_state(State::kParking);
   }
   if (c == DriverCode::kQueueFull) {
     if (++queue_full_run_ >= queue_full_limit) fault(Fault::kDriverQueueFull);
-    return;
+  } else {
+    queue_full_run_ = 0;
+    if (c == DriverCode::kDeviceError || c == DriverCode::kNotActive ||
+        c == DriverCode::kRateTooHigh)
+      fault(Fault::kDriverError);
   }
-  queue_full_run_ = 0;
-  if (c == DriverCode::kDeviceError || c == DriverCode::kNotActive || c == DriverCode::kRateTooHigh)
-    fault(Fault::kDriverError);
+  publish_status();
 }
 
 void Renderer::output_lost(std::uint64_t samples, std::uint64_t fault_samples) {
@@ -150,7 +133,7 @@ void Renderer::output_lost(std::uint64_t samples, std::uint64_t fault_samples) {
     const std::size_t got = traj_.fill(tstate_, {u_.data(), n}, {v_.data(), n}, {tags_.data(), n});
     if (tstate_.frame != frame) {
       status_.frame += tstate_.frame - frame;
-      event(Engine::Event::Kind::kFrameDone);
+      event(Event::Kind::kFrameDone);
     }
     if (got == 0) break;
     left -= got;
@@ -195,11 +178,8 @@ bool Renderer::command(const Command& c) {
       }
       return start_move();
     case K::kFaultReset: {
-      if (state_ != State::kFault) return false;
-      for (int ch = 0; ch < 3; ++ch)
-        if (out_[ch] != snap_->settings.limits.channel[ch].park_V) return false;
+      if (state_ != State::kFault || !at_park()) return false;
       fault_ = Fault::kNone;
-      status_.fault = fault_;
       set_state(State::kIdle);
       return true;
     }
@@ -208,8 +188,9 @@ bool Renderer::command(const Command& c) {
 }
 
 void Renderer::start_correction() {
-  hce_ = snap_->hce;  // the model in use from here on (changes are refused until the scan ends)
   for (int i = 0; i < 2; ++i) {
+    // The model in use from here on (changes are refused until the scan ends).
+    hce_[i].copy_rt(snap_->hce[i], &tables_[i]);
     corr_[i] = snap_->correction;
     corr_[i].start(hce_[i], out_[i], -1.0);
   }
@@ -265,8 +246,14 @@ void Renderer::update_limits(double dt) {
     const ChannelLimits& l = snap_->settings.limits.channel[c];
     const double step = l.slew_V_per_s * dt;
     // Widening takes effect at once; narrowing moves the bound at the channel's slew rate.
-    lo_[c] = l.min_V <= lo_[c] ? l.min_V : std::min(l.min_V, lo_[c] + step);
-    hi_[c] = l.max_V >= hi_[c] ? l.max_V : std::max(l.max_V, hi_[c] - step);
+    if (l.min_V <= lo_[c])
+      lo_[c] = l.min_V;
+    else
+      slew_towards(&lo_[c], l.min_V, step);
+    if (l.max_V >= hi_[c])
+      hi_[c] = l.max_V;
+    else
+      slew_towards(&hi_[c], l.max_V, step);
   }
 }
 
@@ -323,34 +310,40 @@ void Renderer::fill_const(std::span<double> v, double x) {
 
 void Renderer::drive_xy(std::size_t n, double* hce_clamps) {
   const Snapshot& s = *snap_;
-  const std::uint64_t t0 = now_ns();
+  const std::uint64_t t0 = stamp();
   const HceBlockReport rx = hce_[0].drive_block({tx_.data(), n}, {cx_.data(), n});
   const HceBlockReport ry = hce_[1].drive_block({ty_.data(), n}, {cy_.data(), n});
-  linear_drive(s.linear[0], {tx_.data(), n}, {lx_.data(), n});
-  linear_drive(s.linear[1], {ty_.data(), n}, {ly_.data(), n});
   const double target = s.settings.hce_enabled ? 1.0 : 0.0;
-  const double step = 1.0 / s.crossfade_samples;
-  crossfade({cx_.data(), n}, {lx_.data(), n}, blend_, target, step, {volts_[0].data(), n});
-  blend_ = crossfade({cy_.data(), n}, {ly_.data(), n}, blend_, target, step, {volts_[1].data(), n});
+  if (blend_ == 1.0 && target == 1.0) {  // settled on the compensated drive
+    compensated_drive(s.linear[0], {tx_.data(), n}, {cx_.data(), n}, {volts_[0].data(), n});
+    compensated_drive(s.linear[1], {ty_.data(), n}, {cy_.data(), n}, {volts_[1].data(), n});
+  } else {
+    linear_drive(s.linear[0], {tx_.data(), n}, {lx_.data(), n});
+    linear_drive(s.linear[1], {ty_.data(), n}, {ly_.data(), n});
+    const double step = 1.0 / s.crossfade_samples;
+    crossfade({cx_.data(), n}, {lx_.data(), n}, blend_, target, step, {volts_[0].data(), n});
+    blend_ =
+        crossfade({cy_.data(), n}, {ly_.data(), n}, blend_, target, step, {volts_[1].data(), n});
+  }
   *hce_clamps += rx.clamped_low + rx.clamped_high + ry.clamped_low + ry.clamped_high;
-  stage(&StageTimes::hce_ns, t0, now_ns());
+  stage(&StageTimes::hce_ns, t0, stamp());
 }
 
 std::size_t Renderer::render_scan(std::size_t n) {
-  const std::uint64_t t0 = now_ns();
+  const std::uint64_t t0 = stamp();
   const std::uint64_t frame = tstate_.frame;
   const std::size_t got = traj_.fill(tstate_, {u_.data(), n}, {v_.data(), n}, {tags_.data(), n});
   if (tstate_.frame != frame) {
     status_.frame += tstate_.frame - frame;
-    event(Engine::Event::Kind::kFrameDone);
+    event(Event::Kind::kFrameDone);
   }
-  const std::uint64_t t1 = now_ns();
+  const std::uint64_t t1 = stamp();
   stage(&StageTimes::trajectory_ns, t0, t1);
   map_targets(win_prev_, win_, off_prev_, off_, win_moving_, {u_.data(), got}, {v_.data(), got},
               {tx_.data(), got}, {ty_.data(), got});
   plane_drive(win_, snap_->settings.z_volts_per_nm, {u_.data(), got}, {v_.data(), got},
               {volts_[2].data(), got});
-  stage(&StageTimes::window_ns, t1, now_ns());
+  stage(&StageTimes::window_ns, t1, stamp());
   if (got > 0) {
     status_.line = tags_[got - 1].line;
     status_.frame_progress = traj_.progress(tstate_);
@@ -410,64 +403,62 @@ void Renderer::render_move(std::size_t n) {
   }
 }
 
-std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
-  n = std::min(n, cap_);
+// The targets and drives of one block in the state it began in; n shrinks only at a scan's end.
+std::size_t Renderer::render_state(State rendering, std::size_t n, double* hce_clamps) {
   const Snapshot& s = *snap_;
-  const double dt = static_cast<double>(n) / fs_;
-  update_limits(dt);
-  update_window(dt);
-  std::fill_n(tags_.begin(), n, RasterTag{0, kNoPixel, 0});
-  double hce_clamps = 0;
-  const std::uint64_t t0 = now_ns();
-  const State rendering = state_;
+  const std::uint64_t t0 = stamp();
   switch (rendering) {
     case State::kCorrecting:
       render_correction(n);  // ends by starting the approach or the move
       break;
     case State::kApproach:
       render_approach(n);
-      drive_xy(n, &hce_clamps);
+      drive_xy(n, hce_clamps);
       break;
     case State::kScanning:
       n = render_scan(n);
-      drive_xy(n, &hce_clamps);
+      drive_xy(n, hce_clamps);
       break;
     case State::kMoving:
       render_move(n);
-      drive_xy(n, &hce_clamps);
+      drive_xy(n, hce_clamps);
       break;
     case State::kPaused:
-      for (int c = 0; c < 3; ++c)
-        fill_const({volts_[c].data(), n}, out_[c]);
-      fill_const({tx_.data(), n}, target_.x);
-      fill_const({ty_.data(), n}, target_.y);
+      hold(n, out_);
       break;
     case State::kIdle:
     case State::kParking:
     case State::kFault:
-      for (int c = 0; c < 3; ++c)
-        fill_const({volts_[c].data(), n}, s.settings.limits.channel[c].park_V);
-      fill_const({tx_.data(), n}, target_.x);
-      fill_const({ty_.data(), n}, target_.y);
+      hold(n, {s.settings.limits.channel[0].park_V, s.settings.limits.channel[1].park_V,
+               s.settings.limits.channel[2].park_V});
       blend_ = s.settings.hce_enabled ? 1.0 : 0.0;
       break;
   }
-  const bool was_driving =
-      rendering == State::kApproach || rendering == State::kScanning || rendering == State::kMoving;
-  if (n > 0 && was_driving) target_ = {tx_[n - 1], ty_[n - 1]};
+  if (n > 0 && driving(rendering)) target_ = {tx_[n - 1], ty_[n - 1]};
   if (rendering == State::kCorrecting || rendering == State::kApproach)
-    stage(&StageTimes::trajectory_ns, t0, now_ns());
-  if (rendering == State::kApproach && approach_f_ >= 1.0) set_state(State::kScanning);
-  // The move ends once its last sample (the target, or the end of the settle time) is out.
-  if (rendering == State::kMoving && move_index_ > move_->total_samples()) {
-    set_state(State::kPaused);
-  }
+    stage(&StageTimes::trajectory_ns, t0, stamp());
+  return n;
+}
 
-  // A parking block keeps the amplifier on unless it starts parked already.
-  bool parked_before = true;
+// Holds the outputs at `volts` (the limits stage ramps them there) and the targets where they are.
+void Renderer::hold(std::size_t n, const std::array<double, 3>& volts) {
   for (int c = 0; c < 3; ++c)
-    parked_before = parked_before && out_[c] == s.settings.limits.channel[c].park_V;
-  const std::uint64_t t1 = now_ns();
+    fill_const({volts_[c].data(), n}, volts[c]);
+  fill_const({tx_.data(), n}, target_.x);
+  fill_const({ty_.data(), n}, target_.y);
+}
+
+// The state changes a block's end brings: the approach arrives, the move's last sample is out.
+void Renderer::end_state(State rendering) {
+  if (rendering == State::kApproach && approach_f_ >= 1.0) set_state(State::kScanning);
+  if (rendering == State::kMoving && move_index_ > move_->total_samples())
+    set_state(State::kPaused);
+}
+
+// The limits stage of the three channels; returns the samples clamped.
+std::uint32_t Renderer::limit_outputs(std::size_t n) {
+  const Snapshot& s = *snap_;
+  const std::uint64_t t0 = stamp();
   out_before_ = out_;
   std::uint32_t clamped = 0;
   for (int c = 0; c < 3; ++c) {
@@ -477,13 +468,11 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
     status_.slew_limited_samples += ls.slew_limited;
   }
   status_.clamped_samples += clamped;
-  stage(&StageTimes::limits_ns, t1, now_ns());
+  stage(&StageTimes::limits_ns, t0, stamp());
+  return clamped;
+}
 
-  bool parked = true;
-  for (int c = 0; c < 3; ++c)
-    parked = parked && out_[c] == s.settings.limits.channel[c].park_V;
-  const bool enable = state_ != State::kIdle && state_ != State::kFault &&
-                      !(state_ == State::kParking && parked_before);
+void Renderer::fill_block(std::size_t n, OutputBlock* block) const {
   block->first_sample = sample_;
   block->sample_rate_hz = fs_;
   for (int c = 0; c < 3; ++c)
@@ -491,34 +480,58 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
   block->target_x_nm = {tx_.data(), n};
   block->target_y_nm = {ty_.data(), n};
   block->tags = {tags_.data(), n};
-  block->amplifier_enable = enable;
-  sample_ += n;
+  block->amplifier_enable = enable_;
+}
 
-  if (was_driving && hce_clamps > 0) fault(Fault::kHceRange);
-  if (was_driving && clamped > 0) fault(Fault::kLimit);
-  if (state_ == State::kParking && parked) set_state(State::kIdle);
-
+// The one writer of the status fields that mirror the renderer's state.
+void Renderer::publish_status() {
+  const Snapshot& s = *snap_;
+  status_.settings_version = s.version;
   status_.samples = sample_;
   status_.state = state_;
   status_.fault = fault_;
-  status_.amplifier_enable = enable && state_ != State::kIdle && state_ != State::kFault;
+  status_.amplifier_enable = enable_ && state_ != State::kIdle && state_ != State::kFault;
+  status_.resumable = state_ == State::kPaused && resumable_;
   status_.hce_enabled = s.settings.hce_enabled && blend_ == 1.0;
   status_.hce_blend = static_cast<float>(blend_);
   status_.output_V = out_;
   status_.target_x_nm = target_.x;
   status_.target_y_nm = target_.y;
-  status_.parked = parked;
+  status_.parked = at_park();
   status_.memory_valid = memory_valid_;
+}
+
+std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
+  n = std::min(n, cap_);
+  const double dt = static_cast<double>(n) / fs_;
+  update_limits(dt);
+  update_window(dt);
+  const State rendering = state_;
+  // The trajectory tags every sample it renders; outside a scan no sample is a pixel.
+  if (rendering != State::kScanning) std::fill_n(tags_.begin(), n, RasterTag{0, kNoPixel, 0});
+  double hce_clamps = 0;
+  n = render_state(rendering, n, &hce_clamps);
+  end_state(rendering);
+  // A parking block keeps the amplifier on unless it starts parked already.
+  const bool parked_before = at_park();
+  const std::uint32_t clamped = limit_outputs(n);
+  enable_ = state_ != State::kIdle && state_ != State::kFault &&
+            !(state_ == State::kParking && parked_before);
+  fill_block(n, block);
+  sample_ += n;
+  if (driving(rendering) && hce_clamps > 0) fault(Fault::kHceRange);
+  if (driving(rendering) && clamped > 0) fault(Fault::kLimit);
+  if (state_ == State::kParking && at_park()) set_state(State::kIdle);
+  publish_status();
   return n;
 }
 
-std::uint64_t Renderer::now_ns() const {
-  timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + ts.tv_nsec;
+std::uint64_t Renderer::stamp() const {
+  return setup_.stage_timing ? static_cast<std::uint64_t>(rt::now_ns()) : 0;
 }
 
 void Renderer::stage(std::uint32_t StageTimes::*field, std::uint64_t t0, std::uint64_t t1) {
+  if (!setup_.stage_timing) return;
   const auto d = static_cast<std::uint32_t>(std::min<std::uint64_t>(t1 - t0, 0xFFFFFFFFu));
   status_.stage_last.*field = d;
   status_.stage_max.*field = std::max(status_.stage_max.*field, d);

@@ -9,10 +9,11 @@
 #include <vector>
 
 #include "drivers/driver.hpp"
-#include "engine/engine.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
+#include "engine/types.hpp"
 #include "hce/axis.hpp"
+#include "hce/branch_table.hpp"
 #include "hce/correction.hpp"
 #include "scan/point_move.hpp"
 #include "scan/trajectory.hpp"
@@ -20,15 +21,11 @@
 
 namespace spmscan::engine {
 
-/// A request from the API thread to the RT thread (through the command ring).
-struct Command {
-  enum class Kind : std::uint8_t { kStart, kStop, kPause, kResume, kMove, kFaultReset };
-  Kind kind = Kind::kStop;  ///< what to do
-  MoveRequest move{};       ///< kMove only
-};
-
 /// Renders blocks. Constructed (allocating its buffers) outside the RT thread; afterwards every
-/// member is allocation-free, lock-free and non-throwing.
+/// member is allocation-free, lock-free and non-throwing. Of the Status record it writes every
+/// field but the period loop's (heartbeat, overruns, commands_*, sched_fifo, memory_locked,
+/// wake latency, the driver stage's time, true position): its counters where they count, the
+/// rest in one place (publish_status) from its own state.
 class Renderer {
  public:
   /// Buffers for blocks of up to `capacity` samples; `initial` stays in use until use().
@@ -59,16 +56,17 @@ class Renderer {
   std::size_t render(std::size_t n, OutputBlock* block);
 
   State state() const { return state_; }  ///< the current state
-  Status& status() { return status_; }    ///< the status record (the engine adds its fields)
+  Status& status() { return status_; }    ///< the status record (the period loop adds its fields)
   /// Events since the last clear_events().
-  std::span<const Engine::Event> events() const { return {events_.data(), n_events_}; }
+  std::span<const Event> events() const { return {events_.data(), n_events_}; }
   void clear_events() { n_events_ = 0; }         ///< drop the events (after handing them on)
   std::size_t capacity() const { return cap_; }  ///< largest block
 
  private:
-  bool drives() const;  // the outputs follow targets (approach, scanning, moving)
+  bool drives() const;   // the outputs follow targets (approach, scanning, moving)
+  bool at_park() const;  // every output at its park value
   void set_state(State s);
-  void event(Engine::Event::Kind k);
+  void event(Event::Kind k);
   void start_correction();
   void start_approach();
   bool start_move();
@@ -76,12 +74,18 @@ class Renderer {
   void update_window(double dt);
   void drive_xy(std::size_t n, double* hce_clamps);
   void fill_const(std::span<double> v, double x);
+  void hold(std::size_t n, const std::array<double, 3>& volts);
+  std::size_t render_state(State rendering, std::size_t n, double* hce_clamps);
+  void end_state(State rendering);
+  std::uint32_t limit_outputs(std::size_t n);
+  void fill_block(std::size_t n, OutputBlock* block) const;
+  void publish_status();
   std::size_t render_scan(std::size_t n);
   void render_correction(std::size_t n);
   void render_approach(std::size_t n);
   void render_move(std::size_t n);
   AxisNm sample_of_target(AxisNm t) const;
-  std::uint64_t now_ns() const;
+  std::uint64_t stamp() const;  // the clock for stage timing, 0 when it is off
   void stage(std::uint32_t StageTimes::*field, std::uint64_t t0, std::uint64_t t1);
 
   EngineSetup setup_;
@@ -101,7 +105,8 @@ class Renderer {
   std::optional<PointMove> move_;
   std::uint64_t move_index_ = 0;
 
-  std::array<HceAxis, 2> hce_;
+  std::array<HceAxis, 2> hce_;       // RT copies (HceAxis::copy_rt) of the snapshot's axes…
+  std::vector<BranchTable> tables_;  // …viewing these tables when tabulated
   std::array<CompulsoryCorrection, 2> corr_;
   Trajectory traj_;
   TrajectoryState tstate_{};
@@ -116,13 +121,14 @@ class Renderer {
 
   std::array<double, 3> out_{}, lo_{}, hi_{};
   std::array<double, 3> out_before_{};  // out_ before the last block (the driver's output)
+  bool enable_ = false;                 // amplifier enable of the last block (or of start_from)
   double blend_ = 1.0;
   AxisNm target_{};
   int queue_full_run_ = 0;
   std::uint64_t sample_ = 0;
 
   Status status_{};
-  std::array<Engine::Event, 16> events_{};
+  std::array<Event, 16> events_{};
   std::size_t n_events_ = 0;
 };
 

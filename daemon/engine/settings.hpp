@@ -25,6 +25,10 @@ struct EngineSetup {
   std::size_t stack_bytes = 256 * 1024;  ///< RT thread stack, prefaulted, 64 KiB … 8 MiB
   double heartbeat_timeout_s = 1.0;      ///< RT thread silent this long → watchdog stops (daemon)
   double underrun_fault_s = 0.1;  ///< output dry this long while it moves → kUnderrun, 1e-4 … 10 s
+  /// Time each pipeline stage every period (status.get stage_times; two clock reads a stage).
+  /// Off by default: the fixed per-block cost of the clock reads is a measurable share of a
+  /// 1 ms block. Config engine.stage_timing.
+  bool stage_timing = false;
   /// The persisted-output page (engine/output_page.hpp) the RT thread writes every period;
   /// empty for none. Set by the daemon (<state_dir>/outputs.page), not by the config.
   std::string output_page_path;

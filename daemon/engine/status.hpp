@@ -33,15 +33,16 @@ enum class Fault : std::uint8_t {
 };
 const char* fault_text(Fault f);  ///< "emergency stop", "driver error", …
 
-inline constexpr int kLatencyBins =
-    24;  ///< wake-latency histogram: bin k counts [2^k, 2^(k+1)) µs, bin 0 < 2 µs
-
-/// Time per pipeline stage, the last period and the maximum since start, ns.
+/// Time per pipeline stage, the last period and the maximum since start, ns (all 0 unless
+/// EngineSetup::stage_timing).
 struct StageTimes {
   std::uint32_t trajectory_ns = 0, window_ns = 0, hce_ns = 0, limits_ns = 0, driver_ns = 0;
 };
 
-/// A complete status record (copied out through a seqlock).
+/// A complete status record (copied out through a seqlock). One writer per field: the period
+/// loop (engine.cpp) writes heartbeat, overruns, sched_fifo, memory_locked, wake_latency_max_us,
+/// the stage times' driver_ns, the true position, commands_done and commands_refused; the
+/// renderer writes every other field.
 struct Status {
   std::uint64_t heartbeat = 0;         ///< RT periods completed
   std::uint64_t samples = 0;           ///< samples rendered
@@ -50,13 +51,12 @@ struct Status {
   std::uint64_t settings_version = 0;  ///< version of the snapshot in use
   State state = State::kIdle;
   Fault fault = Fault::kNone;
-  bool sched_fifo = false;        ///< the RT thread runs SCHED_FIFO
-  bool memory_locked = false;     ///< mlockall is in force
-  bool amplifier_enable = false;  ///< the enable output
-  bool hce_enabled = true;        ///< compensation in use (after the cross-fade)
-  float hce_blend = 1.0f;         ///< cross-fade weight of the compensated drive, 0 … 1
-  std::array<std::uint64_t, kLatencyBins> wake_latency_hist{};  ///< see kLatencyBins
-  std::uint32_t wake_latency_max_us = 0;
+  bool sched_fifo = false;                ///< the RT thread runs SCHED_FIFO
+  bool memory_locked = false;             ///< mlockall is in force
+  bool amplifier_enable = false;          ///< the enable output
+  bool hce_enabled = true;                ///< compensation in use (after the cross-fade)
+  float hce_blend = 1.0f;                 ///< cross-fade weight of the compensated drive, 0 … 1
+  std::uint32_t wake_latency_max_us = 0;  ///< (the histogram: Engine::wake_latency())
   StageTimes stage_last{}, stage_max{};
   std::array<double, 3> output_V{};         ///< last X, Y, Z drive
   double target_x_nm = 0, target_y_nm = 0;  ///< last axis targets

@@ -1,5 +1,6 @@
 // info_methods.cpp: server.info and status.get — what the daemon is and what the engine does.
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 
 #include "api/handlers.hpp"
@@ -22,14 +23,22 @@ json stage_json(const engine::StageTimes& t) {
           {"driver_ns", t.driver_ns}};
 }
 
-// Bin k counts wake latencies in [2^k, 2^(k+1)) µs and bin 0 those below 2 µs; the last bin
-// also takes everything beyond its lower edge.
-json latency_json(const engine::Status& s) {
-  json edges = json::array({0});
-  for (int k = 1; k <= engine::kLatencyBins; ++k)
-    edges.push_back(std::uint64_t{1} << k);
-  return {
-      {"bin_edges_us", edges}, {"counts", s.wake_latency_hist}, {"max_us", s.wake_latency_max_us}};
+// The RT thread's wake-up latency in 1 µs bins (docs/api.md): the non-zero bins as
+// [late_us, count] pairs, the overflow beyond range_us, and the quantiles read from them.
+json latency_json(const engine::Engine& e) {
+  const rt::LatencyCounts c = e.wake_latency();
+  json bins = json::array();
+  for (std::size_t k = 0; k < c.bins.size(); ++k)
+    if (c.bins[k] != 0) bins.push_back({k, c.bins[k]});
+  auto q = [&c](double p) -> json {
+    const double v = c.quantile_us(p);
+    return std::isnan(v) ? json(nullptr) : json(v);
+  };
+  return {{"bin_us", 1},        {"range_us", rt::kLatencyRangeUs},
+          {"bins", bins},       {"overflow", c.overflow},
+          {"count", c.total()}, {"max_us", c.max_us},
+          {"p50_us", q(0.5)},   {"p99_us", q(0.99)},
+          {"p999_us", q(0.999)}};
 }
 
 // What the output page held before this process (docs/api.md, status.get "last_run"): null
@@ -116,7 +125,7 @@ json status_json(const Context& ctx) {
       {"overruns", s.overruns},
       {"underrun_samples", s.underrun_samples},
       {"settings_version", s.settings_version},
-      {"wake_latency", latency_json(s)},
+      {"wake_latency", latency_json(ctx.engine)},
       {"stage_times", {{"last", stage_json(s.stage_last)}, {"max", stage_json(s.stage_max)}}},
       {"sched_fifo", s.sched_fifo},
       {"memory_locked", s.memory_locked},

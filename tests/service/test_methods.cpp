@@ -282,8 +282,17 @@ TEST(Methods, InfoAndStatus) {
   const json s = rig.call("status.get");
   EXPECT_EQ(s["state"], "idle");
   EXPECT_EQ(s["fault"]["latched"], false);
-  EXPECT_EQ(s["wake_latency"]["bin_edges_us"].size(), engine::kLatencyBins + 1u);
-  EXPECT_EQ(s["wake_latency"]["counts"].size(), std::size_t{engine::kLatencyBins});
+  EXPECT_EQ(s["wake_latency"]["bin_us"], 1);
+  EXPECT_EQ(s["wake_latency"]["range_us"], spmscan::rt::kLatencyRangeUs);
+  // Only the non-zero bins, as [late_us, count]; their counts and the overflow sum to count.
+  std::uint64_t sum = s["wake_latency"]["overflow"].get<std::uint64_t>();
+  for (const json& b : s["wake_latency"]["bins"]) {
+    ASSERT_EQ(b.size(), 2u) << b;
+    EXPECT_GT(b[1].get<std::uint64_t>(), 0u) << b;
+    sum += b[1].get<std::uint64_t>();
+  }
+  EXPECT_EQ(sum, s["wake_latency"]["count"].get<std::uint64_t>());
+  EXPECT_TRUE(s["wake_latency"].contains("p999_us"));
   EXPECT_EQ(s["outputs"]["amplifier_enable"], false);
   EXPECT_TRUE(s["true_position"].is_null());  // the null driver has none
 }

@@ -14,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/status.hpp"
 #include "estop_latency.hpp"
+#include "rt/latency_histogram.hpp"
 #include "tests/e2e/rpc_client.hpp"
 
 namespace {
@@ -121,72 +121,73 @@ int rtt(const std::string& socket, int clients, double seconds) {
   return 0;
 }
 
-// Upper edge (µs) of the engine's histogram bin holding quantile q: bin 0 is < 2 µs, bin k
-// is [2^k, 2^(k+1)) µs.
-double bin_quantile(const std::vector<double>& counts, double q) {
-  double total = 0;
-  for (double c : counts)
-    total += c;
-  double acc = 0;
-  for (std::size_t k = 0; k < counts.size(); ++k) {
-    acc += counts[k];
-    if (acc >= q * total) return std::ldexp(1.0, static_cast<int>(k) + 1);
+// The engine's histogram from a status.get result: wake_latency.bins as [late_us, count] pairs
+// in 1 µs bins, its overflow and max (docs/api.md).
+spmscan::rt::LatencyCounts engine_counts(const json& st) {
+  const json& w = st.at("wake_latency");
+  spmscan::rt::LatencyCounts c;
+  for (const json& b : w.at("bins")) {
+    const auto us = b.at(0).get<std::size_t>();
+    if (us < c.bins.size()) c.bins[us] += b.at(1).get<std::uint64_t>();
   }
-  return std::ldexp(1.0, static_cast<int>(counts.size()));
+  c.overflow = w.at("overflow").get<std::uint64_t>();
+  c.max_us = w.at("max_us").get<std::uint64_t>();
+  return c;
 }
 
-// cyclictest -h output: "NNNNNN CCCCCC" per µs bin, "# Max Latencies: …", "# Histogram
-// Overflows: …"; folded into the engine's power-of-two bins.
-bool cyclictest_bins(const std::string& path, std::vector<double>* bins, double* max_us) {
+// cyclictest -q -h RANGE output, one thread: "UUUUUU CCCCCC" per 1 µs bin (latencies of U µs,
+// truncated, as the engine bins them), then "# Total:", "# Min/Avg/Max Latencies: …",
+// "# Histogram Overflows: N" (latencies beyond RANGE, in no bin) and "# Histogram Overflow at
+// cycle number:" with a "# Thread 0: …" list of cycles (not counts). Bins beyond the engine's
+// range count as its overflow.
+bool cyclictest_counts(const std::string& path, spmscan::rt::LatencyCounts* c) {
   std::ifstream in(path);
   if (!in) return false;
-  bins->assign(spmscan::engine::kLatencyBins, 0.0);
+  *c = {};
   bool any = false;
+  auto field = [](const std::string& line, const std::string& key, std::uint64_t* v) {
+    if (line.rfind(key, 0) != 0) return false;
+    std::istringstream l(line.substr(key.size()));
+    return static_cast<bool>(l >> *v);
+  };
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("# Max Latencies:", 0) == 0) {
-      *max_us = std::stod(line.substr(16));
-      continue;
-    }
-    if (line.rfind("# Histogram Overflows:", 0) == 0) {
-      bins->back() += std::stod(line.substr(22));
-      continue;
-    }
+    std::uint64_t v = 0;
+    if (field(line, "# Max Latencies:", &v)) c->max_us = v;
+    if (field(line, "# Histogram Overflows:", &v)) c->overflow += v;
     if (line.empty() || line[0] == '#') continue;
     std::istringstream l(line);
-    long us = 0;
-    double count = 0;
+    std::uint64_t us = 0, count = 0;
     if (!(l >> us >> count)) continue;
-    const int k = us < 2 ? 0
-                         : std::min<int>(spmscan::engine::kLatencyBins - 1,
-                                         static_cast<int>(std::floor(std::log2(us))));
-    (*bins)[k] += count;
+    (us < c->bins.size() ? c->bins[us] : c->overflow) += count;
     any = true;
   }
   return any;
 }
 
 // `latency`: the engine's wake-up latency p50/p99/p99.9/max (a status.get result saved by
-// `call`) beside cyclictest's at the same priority and interval, both in the engine's
-// power-of-two bins.
+// `call`) beside cyclictest's at the same priority and interval, both in 1 µs bins.
 int latency(const std::string& status_path, const std::string& label, const std::string& ct_path) {
   std::ifstream in(status_path);
   const json st = json::parse(in);
-  const auto engine = st.at("wake_latency").at("counts").get<std::vector<double>>();
-  const double engine_max = st.at("wake_latency").at("max_us").get<double>();
-  std::vector<double> ct;
-  double ct_max = NAN;
-  if (!cyclictest_bins(ct_path, &ct, &ct_max)) {
+  const spmscan::rt::LatencyCounts engine = engine_counts(st);
+  spmscan::rt::LatencyCounts ct;
+  if (!cyclictest_counts(ct_path, &ct)) {
     std::cerr << "bench_daemon: no cyclictest histogram in " << ct_path << "\n";
     return 1;
   }
-  const std::string stat = "upper edge of the power-of-two bin";
-  for (const auto& [q, name] : {std::pair{0.5, "p50"}, {0.99, "p99"}, {0.999, "p99.9"}})
-    figure("engine wake-up latency " + std::string(name) + ", " + label, bin_quantile(engine, q),
-           "us", bin_quantile(ct, q),
+  const std::string stat = "1 µs bins, " + std::to_string(engine.total()) + " engine wake-ups, " +
+                           std::to_string(ct.total()) + " cyclictest cycles";
+  for (const auto& [q, name] : {std::pair{0.5, "p50"}, {0.99, "p99"}, {0.999, "p99.9"}}) {
+    figure("engine wake-up latency " + std::string(name) + ", " + label, engine.quantile_us(q),
+           "us", ct.quantile_us(q),
            std::string("cyclictest ") + name + ", same priority and interval", stat);
-  figure("engine wake-up latency max, " + label, engine_max, "us", ct_max, "cyclictest max", "max");
+  }
+  figure("engine wake-up latency max, " + label, static_cast<double>(engine.max_us), "us",
+         static_cast<double>(ct.max_us), "cyclictest max", "max");
   std::cerr << "bench_daemon: " << label << " engine sched_fifo=" << st.value("sched_fifo", false)
-            << " overruns=" << st.value("overruns", 0) << "\n";
+            << " overruns=" << st.value("overruns", 0) << " overflow=" << engine.overflow
+            << " (cyclictest " << ct.overflow << ", beyond " << spmscan::rt::kLatencyRangeUs
+            << " µs: a quantile there is the max)\n";
   return 0;
 }
 

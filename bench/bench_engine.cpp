@@ -50,8 +50,10 @@ Setup daemon_default() {
 
 // Renderer (trajectory → window → HCE → plane → limits) plus the null driver's write, one RT
 // period per iteration, in the scanning state (the correction and approach are run first).
-void BM_EngineRenderNull(benchmark::State& state) {
-  const Setup s = daemon_default();
+// The figure's target (issue #11 §4): ≥ 50 M samples/s and ≥ 0.85 × BM_HceTwoAxes.
+void render_null(benchmark::State& state, bool stage_timing) {
+  Setup s = daemon_default();
+  s.cfg.setup.stage_timing = stage_timing;
   const auto snap = engine::make_snapshot(s.settings, s.cfg.setup, s.cfg.hard_limits);
   if (!snap) {
     skip(state, "snapshot refused: " + snap.error().message());
@@ -84,7 +86,18 @@ void BM_EngineRenderNull(benchmark::State& state) {
   state.counters["items"] = static_cast<double>(s.block);
   state.counters["rendered"] = static_cast<double>(samples);
 }
+
+// The daemon's default: no stage timing (engine.stage_timing = false).
+void BM_EngineRenderNull(benchmark::State& state) {
+  render_null(state, false);
+}
 BENCHMARK(BM_EngineRenderNull);
+
+// The same with engine.stage_timing = true: two clock reads a stage every block.
+void BM_EngineRenderNullStageTiming(benchmark::State& state) {
+  render_null(state, true);
+}
+BENCHMARK(BM_EngineRenderNullStageTiming);
 
 // Baseline: the HCE of both axes alone over the same blocks of targets (a 2 Hz triangle on X,
 // a slow ramp on Y, 90 % of the range), i.e. the share of the pipeline that is compensation.
@@ -169,6 +182,8 @@ int main(int argc, char** argv) {
       argc, argv,
       {{"engine render into the null driver, one core (100 kHz, 1 ms blocks)",
         "BM_EngineRenderNull", "BM_HceTwoAxes", "Msamples/s", true},
+       {"engine render into the null driver with engine.stage_timing on, vs off",
+        "BM_EngineRenderNullStageTiming", "BM_EngineRenderNull", "Msamples/s", true},
        {"range check of a 512 × 512 raster at 2 Hz (26 M samples a frame), vs the full render "
         "of a 16 × 16 frame",
         "BM_RangeCheckRaster512", "BM_RangeRenderRaster16", "ns/check"},

@@ -3,14 +3,14 @@
 # output underruns, API round trips under 16 clients, emergency-stop latency beside a heavy
 # request, RSS with and without mlockall — one JSON
 # figure per line on stdout. Usage: bench/daemon_bench.sh [BUILD_DIR] (default build-bench).
-# DAEMON_BENCH_SECONDS (15) sets each latency run, DAEMON_BENCH_UNDERRUN_SECONDS (60) the
-# underrun run; the whole takes ≈ 2.5 minutes. Timings are reported, never asserted.
+# DAEMON_BENCH_SECONDS (60) sets each latency run (each side: engine, then cyclictest),
+# DAEMON_BENCH_UNDERRUN_SECONDS (60) the underrun run; the whole takes ≈ 6 minutes. Timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-bench}
 daemon=$build/daemon/spmscand
 client=$build/bench/bench_daemon
-secs=${DAEMON_BENCH_SECONDS:-15}
+secs=${DAEMON_BENCH_SECONDS:-60}
 under_secs=${DAEMON_BENCH_UNDERRUN_SECONDS:-60}
 priority=80
 
@@ -76,7 +76,8 @@ for hz in 1000 10000; do
   sleep "$secs"
   "$client" call "$sock" status.get >"$tmp/status-$hz.json"
   stop_daemon
-  cyclictest -m -q -p "$priority" --policy=fifo -i $((1000000 / hz)) -D "${secs}s" -h 2000 \
+  # -h: 1 µs bins over the engine's range (rt::kLatencyRangeUs); beyond it, overflows.
+  cyclictest -m -q -p "$priority" --policy=fifo -i $((1000000 / hz)) -D "${secs}s" -h 4096 \
     >"$tmp/cyclictest-$hz.txt"
   "$client" latency "$tmp/status-$hz.json" "${hz} Hz period, SCHED_FIFO $priority" \
     "$tmp/cyclictest-$hz.txt"

@@ -110,17 +110,25 @@ json read_json(const std::string& path) {
   return json::parse(in);
 }
 
-// Wake-up latency histogram counts accumulated between two status.get results.
+// Wake-up latency counts accumulated between two status.get results, in 1 µs bins (the sparse
+// wake_latency.bins of docs/api.md made dense), the overflow beyond range_us as the last entry.
 std::vector<double> counts_between(const json& before, const json& after) {
-  auto a = after.at("wake_latency").at("counts").get<std::vector<double>>();
-  const auto b = before.at("wake_latency").at("counts").get<std::vector<double>>();
+  auto dense = [](const json& w) {
+    std::vector<double> c(w.at("range_us").get<std::size_t>() + 1, 0.0);
+    for (const json& b : w.at("bins"))
+      c.at(b.at(0).get<std::size_t>()) += b.at(1).get<double>();
+    c.back() += w.at("overflow").get<double>();
+    return c;
+  };
+  auto a = dense(after.at("wake_latency"));
+  const auto b = dense(before.at("wake_latency"));
   for (std::size_t k = 0; k < a.size() && k < b.size(); ++k)
     a[k] -= b[k];
   return a;
 }
 
-// Upper edge (µs) of the power-of-two bin holding quantile q (bin 0 < 2 µs, bin k [2^k, 2^(k+1))),
-// as bench_daemon reads the same histogram.
+// The 1 µs bin holding quantile q (bench_daemon reads the histogram the same way); the range
+// (the overflow's lower edge) when it lies beyond the bins.
 double bin_quantile(const std::vector<double>& counts, double q) {
   double total = 0;
   for (double c : counts)
@@ -128,9 +136,9 @@ double bin_quantile(const std::vector<double>& counts, double q) {
   double acc = 0;
   for (std::size_t k = 0; k < counts.size(); ++k) {
     acc += counts[k];
-    if (acc >= q * total) return std::ldexp(1.0, static_cast<int>(k) + 1);
+    if (acc >= q * total) return static_cast<double>(k);
   }
-  return std::ldexp(1.0, static_cast<int>(counts.size()));
+  return static_cast<double>(counts.size() - 1);
 }
 
 double delta(const json& before, const json& after, const char* key) {
@@ -151,7 +159,7 @@ int latency(const std::string& ub, const std::string& ua, const std::string& lb,
   const auto lc = counts_between(l0, l1), uc = counts_between(u0, u1);
   for (const auto& [q, name] : {std::pair{0.5, "p50"}, {0.99, "p99"}, {0.999, "p99.9"}})
     figure("engine wake-up latency " + std::string(name) + ", " + label, bin_quantile(lc, q), "us",
-           bin_quantile(uc, q), base, "upper edge of the power-of-two bin");
+           bin_quantile(uc, q), base, "1 µs bins (a quantile in the overflow: its lower edge)");
   figure("engine wake-up latency max, " + label, l1.at("wake_latency").at("max_us").get<double>(),
          "us", u1.at("wake_latency").at("max_us").get<double>(), base,
          "max since the daemon started (warm-up included)");

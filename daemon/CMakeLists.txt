@@ -16,7 +16,9 @@ endfunction()
 # spmscan_engine: the real-time engine (RT thread, snapshots, pipeline, faults).
 spmscan_daemon_lib(spmscan_engine FOLDERS engine
                    LINK spmscan_drivers spmscan_hce spmscan_scan spmscan_rt Threads::Threads)
-target_compile_options(spmscan_engine PRIVATE -fno-math-errno)
+# GCC's -O2 vectorizes only loops of a known trip count; the RT stages run over spans.
+target_compile_options(spmscan_engine PRIVATE -fno-math-errno
+                       $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>)
 
 # spmscan_rpc: JSON-RPC 2.0 server on Boost.Asio (Unix socket, optional TCP).
 spmscan_daemon_lib(spmscan_rpc FOLDERS rpc

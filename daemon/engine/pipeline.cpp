@@ -81,28 +81,8 @@ bool slew_point(AxisNm* cur, AxisNm target, double max_step) {
   return true;
 }
 
-namespace {
-
-// True when no sample of v needs the limits stage: all within [lo, hi] (NaN is not) and no step
-// from the one before (the first from prev) beyond max_step. A branch-free pass that vectorizes.
-bool within_limits(std::span<const double> v, double lo, double hi, double max_step, double prev) {
-  bool ok = true;
-  double p = prev;
-  for (const double x : v) {
-    ok &= (x >= lo) & (x <= hi) & (std::abs(x - p) <= max_step);
-    p = x;
-  }
-  return ok;
-}
-
-}  // namespace
-
 LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_step, double* prev) {
   LimitStats st;
-  if (within_limits(v, lo, hi, max_step, *prev)) {  // every sample passes unchanged
-    if (!v.empty()) *prev = v.back();
-    return st;
-  }
   double p = *prev;
   for (double& x : v) {
     if (x < lo || x > hi || std::isnan(x)) {

@@ -183,6 +183,10 @@ Result<FamilyFitResult> fit_family(std::span<const double> x, std::span<const do
   using Status = Eigen::LevenbergMarquardtSpace::Status;
   Status st = lm.minimizeInit(v);
   while (st != Status::ImproperInputParameters && out.iterations < options.max_iterations) {
+    if (options.should_stop && options.should_stop()) {  // FitStopCheck: not converged
+      st = Status::UserAsked;
+      break;
+    }
     st = lm.minimizeOneStep(v);
     ++out.iterations;
     if (st != Status::Running) break;

@@ -7,6 +7,7 @@
 
 #include "family/family.hpp"
 #include "fit/branches.hpp"
+#include "fit/fit.hpp"
 #include "model/approximation.hpp"
 #include "model/result.hpp"
 
@@ -19,6 +20,7 @@ struct FamilyFitOptions {
   std::string family = "backlash_gain";
   int max_iterations = 200;   ///< Levenberg–Marquardt iterations at most
   ReversalOptions reversals;  ///< how the turns of x are found in noisy data (as fit_loop)
+  FitStopCheck should_stop;   ///< polled between iterations (FitStopCheck); empty: never
 };
 
 /// A fitted family loop.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -17,6 +18,12 @@ enum class FitModel {
   k1995,      ///< (1995:1) with the shift (1995:5): a, bx, by, x0, y0; phase shifts and skew 0
   kImproved,  ///< (2020:13) with skew (2020:29) and shift: also Δα1, Δα2 and θ
 };
+
+/// Polled before every Levenberg–Marquardt iteration of a fit (fit_loop, fit_family): returning
+/// true stops it — the run in progress and every later one end at once, so the fit returns soon
+/// with what it reached (not converged); the caller that asked knows to discard it. A plain
+/// callback (no threads here): the caller sets a flag from wherever it likes. Empty: never stops.
+using FitStopCheck = std::function<bool()>;
 
 /// How the fit is done. m, n: 0 chooses them automatically among the candidates by the lowest
 /// BIC = N·ln(RSS/N) + k·ln N of the residuals in y (k the continuous parameters freed; (m, n)
@@ -51,6 +58,7 @@ struct FitOptions {
   /// The (m, n) search and the first stages run on every k-th point, k chosen so that at most
   /// this many remain; the winner is then refined on all points (0: always all points).
   int screen_points = 1500;
+  FitStopCheck should_stop;  ///< polled between iterations (FitStopCheck); empty: run to the end
 };
 
 /// Convergence of the last Levenberg–Marquardt run.

@@ -96,8 +96,10 @@ Candidate Problem::fit_x(int m, int n, const Theta& guess) const {
   }
   XResiduals res(x, y, dir, use, m, n, anchors);
   const std::vector<int> base = free_params(*opt, m, n, false);
-  add_run(c, run_lm(res, c.p, base, opt->max_evaluations));
-  if (c.free.size() > base.size()) add_run(c, run_lm(res, c.p, c.free, opt->max_evaluations));
+  add_run(c, run_lm(res, c.p, base, opt->max_evaluations, opt->should_stop));
+  if (c.free.size() > base.size()) {
+    add_run(c, run_lm(res, c.p, c.free, opt->max_evaluations, opt->should_stop));
+  }
   c.valid = rss_y(c, c.rss, c.objective);
   c.bic = c.valid ? bic(c.rss, c.free.size()) : std::numeric_limits<double>::infinity();
   return c;
@@ -106,7 +108,7 @@ Candidate Problem::fit_x(int m, int n, const Theta& guess) const {
 void Problem::fit_y(Candidate& c) const {
   YResiduals res(x, y, xdir, c.m, c.n, anchors, hook);
   Candidate trial = c;
-  add_run(trial, run_lm(res, c.p, c.free, opt->max_evaluations));
+  add_run(trial, run_lm(res, c.p, c.free, opt->max_evaluations, opt->should_stop));
   double rss = 0, objective = 0;
   if (rss_y(trial, rss, objective) && (!c.valid || objective <= c.objective)) {
     trial.rss = rss;

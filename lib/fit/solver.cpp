@@ -77,7 +77,8 @@ FitStatus status_of(Eigen::LevenbergMarquardtSpace::Status s) {
 }
 
 template <class Res>
-LmRun run_lm_impl(const Res& res, const Theta& start, const std::vector<int>& free, int max_eval) {
+LmRun run_lm_impl(const Res& res, const Theta& start, const std::vector<int>& free, int max_eval,
+                  const FitStopCheck& should_stop) {
   LmRun out;
   out.p = start;
   if (free.empty() || res.size() < free.size()) return out;
@@ -92,11 +93,16 @@ LmRun run_lm_impl(const Res& res, const Theta& start, const std::vector<int>& fr
   lm.parameters.ftol = std::clamp(0.01 / static_cast<double>(res.size()), 1e-10, 1e-4);
   auto st = lm.minimizeOptimumStorageInit(v);
   if (st == Eigen::LevenbergMarquardtSpace::ImproperInputParameters) return out;
+  bool stopped = false;
   do {
+    if (should_stop && should_stop()) {
+      stopped = true;
+      break;
+    }
     st = lm.minimizeOptimumStorageOneStep(v);
     ++out.iterations;
   } while (st == Eigen::LevenbergMarquardtSpace::Running);
-  out.status = status_of(st);
+  out.status = stopped ? FitStatus::kFailed : status_of(st);
   out.evaluations = static_cast<int>(lm.nfev + lm.njev);
   out.p = f.theta(v);
   return out;
@@ -105,13 +111,13 @@ LmRun run_lm_impl(const Res& res, const Theta& start, const std::vector<int>& fr
 }  // namespace
 
 LmRun run_lm(const YResiduals& res, const Theta& start, const std::vector<int>& free,
-             int max_evaluations) {
-  return run_lm_impl(res, start, free, max_evaluations);
+             int max_evaluations, const FitStopCheck& should_stop) {
+  return run_lm_impl(res, start, free, max_evaluations, should_stop);
 }
 
 LmRun run_lm(const XResiduals& res, const Theta& start, const std::vector<int>& free,
-             int max_evaluations) {
-  return run_lm_impl(res, start, free, max_evaluations);
+             int max_evaluations, const FitStopCheck& should_stop) {
+  return run_lm_impl(res, start, free, max_evaluations, should_stop);
 }
 
 bool converged(FitStatus s) {

@@ -21,12 +21,13 @@ struct LmRun {
 /// triangle) on the parameters listed in `free`, the others held at their value in `start`.
 /// Converged when a step would lower the sum of squares by less than 0.01/N of it (about 1 % of
 /// one point's share) or the step is below √ε of the parameters; where the parameters give no
-/// loop the residuals are a large constant, so the step is rejected.
+/// loop the residuals are a large constant, so the step is rejected. `should_stop` is polled
+/// before every iteration; true ends the run there (status kFailed).
 LmRun run_lm(const YResiduals& res, const Theta& start, const std::vector<int>& free,
-             int max_evaluations);
+             int max_evaluations, const FitStopCheck& should_stop = {});
 /// The same for the residuals in x.
 LmRun run_lm(const XResiduals& res, const Theta& start, const std::vector<int>& free,
-             int max_evaluations);
+             int max_evaluations, const FitStopCheck& should_stop = {});
 
 /// True for the statuses that mean a minimum was reached.
 bool converged(FitStatus s);

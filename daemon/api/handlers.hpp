@@ -47,7 +47,8 @@ config::Fields params_of(const nlohmann::json& params);
 /// Registration of each module's methods.
 void register_info(rpc::Server& server, Context& ctx);   ///< server.info, status.get
 void register_scan(rpc::Server& server, Context& ctx);   ///< scan.*, move.to
-void register_model(rpc::Server& server, Context& ctx);  ///< model.*
+void register_model(rpc::Server& server, Context& ctx);  ///< model.* but model.fit*
+void register_fit(rpc::Server& server, Context& ctx);    ///< model.fit, model.fit.cancel
 void register_state(rpc::Server& server, Context& ctx);  ///< drift.*, limits.*, state, faults
 
 }  // namespace spmscan::api

@@ -142,6 +142,7 @@ json status_json(const Context& ctx) {
       {"clamped_samples", s.clamped_samples},
       {"slew_limited_samples", s.slew_limited_samples},
       {"last_run", last_run_json(ctx.engine)},
+      {"fit", ctx.fit->status()},  // the model.fit in progress, or null
   };
 }
 

@@ -50,6 +50,7 @@ void register_methods(rpc::Server& server, Context& ctx) {
   register_info(server, ctx);
   register_scan(server, ctx);
   register_model(server, ctx);
+  register_fit(server, ctx);
   register_state(server, ctx);
 }
 
@@ -64,8 +65,7 @@ engine::Settings initial_settings(const config::DaemonConfig& config, Persistenc
     if (!j.is_string()) config::refuse("/profile", j, "a profile name");
     const auto p = find_profile(config, persistence, j.get<std::string>());
     if (!p) config::refuse("/profile", j, "the name of a configured or saved profile");
-    out.loops = p->loops;
-    out.hce = p->hce;
+    p->apply_to(out);
     out.profile = j.get<std::string>();
   });
   apply_section(t, "model", s, warnings,
@@ -116,8 +116,7 @@ Result<bool> reload(Context& ctx, config::DaemonConfig fresh, std::vector<std::s
       profile = fresh.profiles.at(d.profile);
       next.profile = d.profile;
     }
-    next.loops = profile->loops;
-    next.hce = profile->hce;
+    profile->apply_to(next);
   }
   next.limits =
       p.has("limits") ? clamp_to(next.limits, fresh.hard_limits, notes) : fresh.hard_limits;

@@ -3,11 +3,13 @@
 
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "api/fit_job.hpp"
 #include "api/persistence.hpp"
 #include "config/config.hpp"
 #include "engine/engine.hpp"
@@ -28,6 +30,8 @@ struct Context {
   std::string version = "0.1.0";  ///< reported by server.info
   /// Where a warning goes (the daemon sets it to its log): e.g. a change in force but not saved.
   std::function<void(const std::string&)> warn = nullptr;
+  /// The model.fit in progress (status.get shows it, model.fit.cancel stops it).
+  std::shared_ptr<FitJob> fit = std::make_shared<FitJob>();
 };
 
 /// Registers every method (server.info, status.get, scan.*, move.to, model.*, drift.*,

@@ -1,13 +1,9 @@
-// model_methods.cpp: model.get/set, model.profiles (list, select, save, delete) and model.fit.
+// model_methods.cpp: model.get/set and model.profiles (list, select, save, delete).
 #include <cctype>
-#include <cmath>
 #include <optional>
-#include <vector>
 
 #include "api/handlers.hpp"
-#include "api/settings_json.hpp"
-#include "fit/fit.hpp"
-#include "schema/loop_json.hpp"
+#include "api/model_json.hpp"
 
 namespace spmscan::api {
 
@@ -15,11 +11,13 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxFitPoints = 200000;  // a fit runs on the API thread: bound its time
 constexpr std::size_t kMaxNameLength = 64;
 
+// engine::same_model is the one rule of "the same compensator".
 bool same_model(const engine::Settings& s, const config::ModelProfile& p) {
-  return s.loops == p.loops && s.hce.minor_split_exponent == p.hce.minor_split_exponent;
+  engine::Settings t = s;
+  p.apply_to(t);
+  return engine::same_model(s, t);
 }
 
 // A profile saved through the API (a configured name is never one).
@@ -61,10 +59,9 @@ json model_set(const json& params, Context& c) {
   const json& p = params.is_null() ? json::object() : params;
   read_model(p, "", next);
   json patch = json::object();
-  if (p.contains("x") || p.contains("y") || p.contains("minor_split_exponent")) {
-    patch["model"] = {{"x", to_json(next.loops[0])},
-                      {"y", to_json(next.loops[1])},
-                      {"minor_split_exponent", next.hce.minor_split_exponent}};
+  if (p.contains("x") || p.contains("y") || p.contains("minor_split_exponent") ||
+      p.contains("minor_loops")) {
+    patch["model"] = model_patch(next);
   }
   if (p.contains("hce_enabled")) patch["hce_enabled"] = next.hce_enabled;
   json reply = commit(c, next, patch);
@@ -109,8 +106,7 @@ json profiles(const json& params, Context& c) {
     f.finish();
     const auto p = find_profile(c, name);
     if (!p) config::refuse(f.path("name"), name, "the name of a profile (model.profiles list)");
-    next.loops = p->loops;
-    next.hce = p->hce;
+    p->apply_to(next);
     next.profile = name;
     // The profile's model replaces any model set through model.set.
     json reply = commit(c, next, {{"profile", name}, {"model", nullptr}});
@@ -125,8 +121,9 @@ json profiles(const json& params, Context& c) {
     config::ModelProfile p;
     f.string("description", p.description);
     f.finish();
-    p.loops = next.loops;
-    p.hce = next.hce;
+    const std::string description = p.description;
+    p = config::ModelProfile::of(next);
+    p.description = description;
     next.profile = name;
     json reply = commit(
         c, next, {{"profiles", {{name, profile_json(p)}}}, {"profile", name}, {"model", nullptr}});
@@ -149,87 +146,6 @@ json profiles(const json& params, Context& c) {
   return reply;
 }
 
-std::vector<double> read_points(config::Fields& f, const std::string& key) {
-  const json& v = config::required(f, key, "an array of numbers");
-  const std::string at = f.path(key);
-  if (!v.is_array()) config::refuse(at, v, "an array of numbers", "wrong type");
-  if (v.size() > kMaxFitPoints) {
-    config::refuse(at, json(v.size()),
-                   "at most " + std::to_string(kMaxFitPoints) + " points (model.fit's cap)",
-                   "array length");
-  }
-  std::vector<double> out;
-  out.reserve(v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const json& e = v[i];
-    if (!e.is_number() || !std::isfinite(e.get<double>())) {
-      config::refuse(at + "/" + std::to_string(i), e, "a finite number");
-    }
-    out.push_back(e.get<double>());
-  }
-  return out;
-}
-
-json fit(const json& params, Context& c) {
-  config::Fields f = params_of(params);
-  std::string axis;
-  config::required(f, "axis", "x or y");
-  f.string("axis", axis, {"x", "y"});
-  const std::vector<double> drive = read_points(f, "drive_V");
-  const std::vector<double> displacement = read_points(f, "displacement_nm");
-  if (drive.size() != displacement.size()) {
-    config::refuse(f.path("displacement_nm"), json(displacement.size()),
-                   std::to_string(drive.size()) + " points (as many as /drive_V)", "array length");
-  }
-  FitOptions options;
-  std::string model = "improved";
-  f.string("model", model, {"1995", "improved"});
-  options.model = model == "1995" ? FitModel::k1995 : FitModel::kImproved;
-  f.integer("m", options.m, 0, kMaxPower);
-  if (options.m != 0 && options.m % 2 == 0) {
-    config::refuse(f.path("m"), options.m, "0 (automatic) or an odd integer 1 … 99");
-  }
-  f.integer("n", options.n, 0, kMaxPower);
-  bool apply = false;
-  f.boolean("apply", apply);
-  f.finish();
-  auto r = fit_loop(drive, displacement, options);
-  if (!r) {
-    // fit_loop names its inputs x (the drive) and y (the response).
-    ParamError e = r.error();
-    e.field = e.field == "x" ? "/drive_V" : e.field == "y" ? "/displacement_nm" : "/" + e.field;
-    throw rpc::to_rpc_error(e);
-  }
-  const FitResult& fr = r.value();
-  json reply = {{"axis", axis},
-                {"loop", to_json(fr.params)},
-                {"m", fr.m},
-                {"n", fr.n},
-                {"converged", fr.converged},
-                {"status", fit_status_name(fr.status)},
-                {"residual_std_nm", fr.residual_std},
-                {"bic", fr.bic},
-                {"errors",
-                 {{"max_abs_nm", fr.errors.max_abs},
-                  {"max_rel_percent", fr.errors.max_rel_percent},
-                  {"mean_rel_percent", fr.errors.mean_rel_percent},
-                  {"rms_nm", fr.errors.rms},
-                  {"points", fr.errors.points}}},
-                {"applied", false}};
-  if (apply) {
-    engine::Settings next = c.engine.settings();
-    next.loops[axis == "x" ? 0 : 1] = read_loop(to_json(fr.params), "/loop");
-    json done = commit(c, next,
-                       {{"model",
-                         {{"x", to_json(next.loops[0])},
-                          {"y", to_json(next.loops[1])},
-                          {"minor_split_exponent", next.hce.minor_split_exponent}}}});
-    reply.update(done);
-    reply["applied"] = true;
-  }
-  return reply;
-}
-
 }  // namespace
 
 void register_model(rpc::Server& server, Context& ctx) {
@@ -239,7 +155,6 @@ void register_model(rpc::Server& server, Context& ctx) {
   });
   add(server, ctx, "model.set", model_set);
   add(server, ctx, "model.profiles", profiles);
-  add(server, ctx, "model.fit", fit);
 }
 
 }  // namespace spmscan::api

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/model_json.hpp"  // the model profile (read_loop, read_profile, read_model)
 #include "config/config.hpp"
 #include "engine/settings.hpp"
 
@@ -49,19 +50,5 @@ engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
 /// The compulsory correction: slew_V_per_s, settle_s, error_per_open_span.
 void read_correction(const nlohmann::json& j, const std::string& path, CorrectionParams& out);
 nlohmann::json correction_json(const CorrectionParams& c);  ///< the correction object
-
-/// A loop object of docs/loop-schema.md (plain loops only) that the HCE can invert.
-LoopParams read_loop(const nlohmann::json& j, const std::string& path);
-
-/// A model profile: x, y (loop objects), minor_split_exponent, description.
-void read_profile(const nlohmann::json& j, const std::string& path, config::ModelProfile& out);
-nlohmann::json profile_json(const config::ModelProfile& p);  ///< the profile object
-
-/// The model in use: x, y, hce_enabled, minor_split_exponent (and the profile's name).
-void read_model(const nlohmann::json& j, const std::string& path, engine::Settings& out);
-nlohmann::json model_json(const engine::Settings& s);  ///< the model object
-
-/// Minor-loop split exponent range (HceOptions).
-inline constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
 
 }  // namespace spmscan::api

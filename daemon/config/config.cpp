@@ -130,8 +130,7 @@ void read_defaults(const json& j, const engine::EngineSetup& setup, DaemonConfig
   f.string("profile", d.profile, names);
   f.finish();
   const ModelProfile& p = c.profiles.at(d.profile);
-  d.loops = p.loops;
-  d.hce = p.hce;
+  p.apply_to(d);
   d.trajectory.frame.sample_rate_hz = setup.sample_rate_hz;
   d.limits = c.hard_limits;
 }

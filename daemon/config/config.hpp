@@ -13,10 +13,21 @@
 namespace spmscan::config {
 
 /// A named model: the two axis loops and the HCE options of one scanner or temperature.
+/// Its one definition: docs/loop-schema.md "model profile", config/profile.schema.json.
 struct ModelProfile {
-  std::array<LoopParams, 2> loops{};  ///< X, Y
-  HceOptions hce{};                   ///< minor-loop split exponent
-  std::string description;            ///< free text ("scanner S/N 1234 at 295 K")
+  std::array<LoopParams, 2> loops{};                    ///< X, Y (a family's linear equivalent)
+  std::array<std::optional<FamilySpec>, 2> families{};  ///< X, Y family loop, if any
+  std::array<HceOptions, 2> hce{};                      ///< X, Y minor-loop law and exponent p
+  std::string description;                              ///< free text ("scanner S/N 1234 at 295 K")
+
+  /// Puts the profile's model (loops, families, HCE options) into settings.
+  void apply_to(engine::Settings& s) const {
+    s.loops = loops;
+    s.families = families;
+    s.hce = hce;
+  }
+  /// The model of settings as a profile (no description).
+  static ModelProfile of(const engine::Settings& s) { return {s.loops, s.families, s.hce, {}}; }
 };
 
 /// The whole configuration after validation.

@@ -3,8 +3,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "family/family.hpp"
 #include "hce/axis.hpp"
 #include "hce/correction.hpp"
 #include "model/loop_params.hpp"
@@ -53,14 +55,18 @@ struct Settings {
                                       ///< overwritten with EngineSetup::sample_rate_hz)
   WindowConfig window{};              ///< size, centre, rotation, calibration, plane
   std::array<LoopParams, 2> loops{};  ///< X and Y axis loop (volts → nm)
-  HceOptions hce{};                   ///< minor-loop split exponent
-  bool hce_enabled = true;            ///< compensate (true) or drive the linear gain by/bx
-  UserDriftConfig drift{};            ///< user drift: velocity and/or time table
-  Limits limits{};                    ///< output and slew limits
-  CorrectionParams correction{};      ///< compulsory correction before each scan
-                                      ///< (correction.sample_rate_hz = the engine's rate)
-  double z_volts_per_nm = 1.0;        ///< Z drive per nm of the plane term (−1000 … 1000)
-  std::string profile = "default";    ///< name of the model profile in use
+  /// Per axis, a loop of a family (docs/loop-schema.md) that the HCE inverts by its branch
+  /// table instead of loops[i]; loops[i] then holds its linear equivalent (x0, y0 ± bx, by: the
+  /// compensable range, and the gain driven with the HCE off).
+  std::array<std::optional<FamilySpec>, 2> families{};
+  std::array<HceOptions, 2> hce{};  ///< X and Y minor-loop law and split exponent p
+  bool hce_enabled = true;          ///< compensate (true) or drive the linear gain by/bx
+  UserDriftConfig drift{};          ///< user drift: velocity and/or time table
+  Limits limits{};                  ///< output and slew limits
+  CorrectionParams correction{};    ///< compulsory correction before each scan
+                                    ///< (correction.sample_rate_hz = the engine's rate)
+  double z_volts_per_nm = 1.0;      ///< Z drive per nm of the plane term (−1000 … 1000)
+  std::string profile = "default";  ///< name of the model profile in use
 };
 
 }  // namespace spmscan::engine

@@ -60,7 +60,13 @@ std::uint32_t line_samples(const Trajectory& t) {
 }  // namespace
 
 bool same_model(const Settings& a, const Settings& b) {
-  return a.loops == b.loops && a.hce.minor_split_exponent == b.hce.minor_split_exponent;
+  for (int i = 0; i < 2; ++i) {
+    const HceOptions &p = a.hce[i], &q = b.hce[i];
+    if (p.minor_split_exponent != q.minor_split_exponent || p.minor_loops != q.minor_loops) {
+      return false;
+    }
+  }
+  return a.loops == b.loops && a.families == b.families;
 }
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
@@ -114,14 +120,20 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
   if (!(s.z_volts_per_nm >= -1e3 && s.z_volts_per_nm <= 1e3))
     return bad("z_volts_per_nm", s.z_volts_per_nm, "−1000 … 1000 V/nm");
 
-  HceOptions opt = s.hce;
   std::array<Result<HceAxis>, 2> axes{ParamError{}, ParamError{}};
   std::array<LinearGain, 2> linear{};
   for (int i = 0; i < 2; ++i) {
     const std::string at = "model.loops[" + std::to_string(i) + "]";
-    auto loop = Loop::make(s.loops[i]);
-    if (!loop) return under(at, loop.error());
-    axes[i] = HceAxis::make(loop.value(), opt);
+    const HceOptions& opt = s.hce[i];
+    if (s.families[i]) {  // a family loop: the branch-table HCE (HceAxis::make(FamilyCurve))
+      auto curve = make_family(*s.families[i]);
+      if (!curve) return under(at, curve.error());
+      axes[i] = HceAxis::make(*curve.value(), opt);
+    } else {
+      auto loop = Loop::make(s.loops[i]);
+      if (!loop) return under(at, loop.error());
+      axes[i] = HceAxis::make(loop.value(), opt);
+    }
     if (!axes[i]) {
       ParamError e = axes[i].error();
       // HceAxis names the options' fields bare; the loop's fields go under the loop.

@@ -65,8 +65,10 @@ Case random_case(std::mt19937_64& rng, ScanMode m) {
   }
   s.hce_enabled = U(rng) < 0.75;
   const double law = U(rng);
-  s.hce.minor_loops = law < 0.2 ? MinorLoopLaw::kCongruent : MinorLoopLaw::kScaled;
-  s.hce.minor_split_exponent = law > 0.7 ? pick(0.6, 2.5) : 1.0;
+  for (HceOptions& o : s.hce) {
+    o.minor_loops = law < 0.2 ? MinorLoopLaw::kCongruent : MinorLoopLaw::kScaled;
+    o.minor_split_exponent = law > 0.7 ? pick(0.6, 2.5) : 1.0;
+  }
   for (auto& l : s.limits.channel) {
     l.min_V = -300.0;
     l.max_V = 300.0;
@@ -95,7 +97,7 @@ TEST(FrameRange, EqualsTheFullRenderOverRandomFramesOfEveryMode) {
     for (int ch = 0; ch < 3; ++ch) {
       SCOPED_TRACE(::testing::Message()
                    << "case " << i << " mode " << scan_mode_name(mode) << " channel " << ch
-                   << " hce " << comp << " p " << c.settings.hce.minor_split_exponent);
+                   << " hce " << comp << " p " << c.settings.hce[0].minor_split_exponent);
       // Never narrower than the render: conservative.
       EXPECT_GE(got.max_V[ch], ref.max_V[ch] - kExactV);
       EXPECT_LE(got.min_V[ch], ref.min_V[ch] + kExactV);

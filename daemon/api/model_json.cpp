@@ -1,0 +1,153 @@
+// model_json.cpp: the model profile's JSON — loops of every invertible form, minor-loop laws.
+#include "api/model_json.hpp"
+
+#include "config/fields.hpp"
+#include "hce/axis.hpp"
+#include "model/loop.hpp"
+#include "schema/loop_json.hpp"
+
+namespace spmscan::api {
+
+using config::Fields;
+using config::refuse;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kAxes[2] = {"x", "y"};
+constexpr const char* kLawNames[2] = {"scaled", "congruent"};  // MinorLoopLaw order
+
+// A family loop: validated, built, and inverted once by the HCE (which refuses double and
+// triple loops and branches that are not one-to-one); its linear equivalent spans the range.
+AxisLoop read_family_loop(const json& j, const std::string& path) {
+  auto spec = family_spec_from_json(j, path);
+  if (!spec) throw config::FieldError{spec.error()};
+  auto curve = make_family(spec.value(), path);
+  if (!curve) throw config::FieldError{curve.error()};
+  auto axis = HceAxis::make(*curve.value());
+  if (!axis) {
+    const ParamError& e = axis.error();
+    const std::string at = config::child_path(path, e.field.empty() ? "family" : e.field);
+    throw config::FieldError{
+        ParamError{at, e.value, "a loop the HCE can invert: " + e.allowed, e.reason}};
+  }
+  const SaturationPoints sat = curve.value()->saturation();
+  AxisLoop out;
+  out.family = spec.value();
+  out.loop.a = 0.0;
+  out.loop.x0 = 0.5 * (sat.upper.x + sat.lower.x);
+  out.loop.bx = 0.5 * std::abs(sat.upper.x - sat.lower.x);
+  out.loop.y0 = 0.5 * (axis->y_max() + axis->y_min());
+  out.loop.by = 0.5 * (axis->y_max() - axis->y_min());
+  return out;
+}
+
+}  // namespace
+
+AxisLoop read_loop(const json& j, const std::string& path) {
+  if (j.is_object() && j.contains("family")) return read_family_loop(j, path);
+  auto p = loop_params_from_json(j, path);
+  if (!p) throw config::FieldError{p.error()};
+  // The HCE inverts the loop in closed form: refuse what it cannot invert here, by path.
+  auto loop = Loop::make(p.value());
+  if (!loop)
+    throw config::FieldError{ParamError{path, j.dump(), "a valid loop", loop.error().message()}};
+  auto axis = HceAxis::make(loop.value());
+  if (!axis) {
+    throw config::FieldError{ParamError{
+        path, j.dump(), "a loop the HCE can invert (harmonic y, odd n)", axis.error().message()}};
+  }
+  return {p.value(), std::nullopt};
+}
+
+json loop_json(const LoopParams& loop, const std::optional<FamilySpec>& family) {
+  return family ? to_json(*family) : to_json(loop);
+}
+
+void read_minor_loop(const json& j, const std::string& path, HceOptions& out) {
+  if (!j.is_object()) refuse(path, j, "an object {law, p}", "wrong type");
+  Fields f(j, path);
+  std::string law = kLawNames[static_cast<int>(out.minor_loops)];
+  f.string("law", law, {kLawNames[0], kLawNames[1]});
+  out.minor_loops = law == kLawNames[1] ? MinorLoopLaw::kCongruent : MinorLoopLaw::kScaled;
+  f.number("p", out.minor_split_exponent, kMinSplitExponent, kMaxSplitExponent);
+  f.finish();
+}
+
+json minor_loop_json(const HceOptions& o) {
+  return {{"law", kLawNames[static_cast<int>(o.minor_loops)]}, {"p", o.minor_split_exponent}};
+}
+
+namespace {
+
+// The members a profile and the model share: x, y, minor_split_exponent, minor_loops, creep.
+void read_axes(Fields& f, std::array<LoopParams, 2>& loops,
+               std::array<std::optional<FamilySpec>, 2>& families, std::array<HceOptions, 2>& hce) {
+  for (int i = 0; i < 2; ++i) {
+    if (const json* v = f.get(kAxes[i])) {
+      AxisLoop a = read_loop(*v, f.path(kAxes[i]));
+      loops[i] = a.loop;
+      families[i] = a.family;
+    }
+  }
+  if (f.has("minor_split_exponent")) {  // p of both axes (the form before minor_loops)
+    double p = hce[0].minor_split_exponent;
+    f.number("minor_split_exponent", p, kMinSplitExponent, kMaxSplitExponent);
+    hce[0].minor_split_exponent = hce[1].minor_split_exponent = p;
+  }
+  if (const json* m = f.object("minor_loops")) {
+    Fields mf(*m, f.path("minor_loops"));
+    for (int i = 0; i < 2; ++i) {
+      if (const json* v = mf.get(kAxes[i])) read_minor_loop(*v, mf.path(kAxes[i]), hce[i]);
+    }
+    mf.finish();
+  }
+  if (const json* c = f.get("creep"); c != nullptr && !c->is_null()) {
+    refuse(f.path("creep"), *c, "null or absent",
+           "reserved for the creep parameters of a later issue (docs/loop-schema.md)");
+  }
+}
+
+json axes_json(const std::array<LoopParams, 2>& loops,
+               const std::array<std::optional<FamilySpec>, 2>& families,
+               const std::array<HceOptions, 2>& hce) {
+  return {{"x", loop_json(loops[0], families[0])},
+          {"y", loop_json(loops[1], families[1])},
+          {"minor_loops", {{"x", minor_loop_json(hce[0])}, {"y", minor_loop_json(hce[1])}}},
+          {"minor_split_exponent", hce[0].minor_split_exponent}};
+}
+
+}  // namespace
+
+void read_profile(const json& j, const std::string& path, config::ModelProfile& out) {
+  Fields f(j, path);
+  read_axes(f, out.loops, out.families, out.hce);
+  f.string("description", out.description);
+  f.finish();
+}
+
+json profile_json(const config::ModelProfile& p) {
+  json j = axes_json(p.loops, p.families, p.hce);
+  j["description"] = p.description;
+  return j;
+}
+
+void read_model(const json& j, const std::string& path, engine::Settings& out) {
+  Fields f(j, path);
+  read_axes(f, out.loops, out.families, out.hce);
+  f.boolean("hce_enabled", out.hce_enabled);
+  f.finish();
+}
+
+json model_patch(const engine::Settings& s) {
+  return axes_json(s.loops, s.families, s.hce);
+}
+
+json model_json(const engine::Settings& s) {
+  json j = axes_json(s.loops, s.families, s.hce);
+  j["hce_enabled"] = s.hce_enabled;
+  j["profile"] = s.profile;
+  return j;
+}
+
+}  // namespace spmscan::api

@@ -1,0 +1,54 @@
+// model_json.hpp: the model profile as JSON — a loop per axis (any the HCE inverts), its law.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "config/config.hpp"
+#include "engine/settings.hpp"
+
+namespace spmscan::api {
+
+// The one definition of the model profile (docs/loop-schema.md "The model profile",
+// config/profile.schema.json). Every read_* applies the members present (partial update) and
+// throws config::FieldError naming the JSON path under `path`, the value and the allowed range.
+
+/// Minor-loop split exponent p (HceOptions::minor_split_exponent).
+inline constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
+
+/// One axis's loop as the daemon holds it: a smooth loop, or a family loop plus its linear
+/// equivalent (x0, y0 ± bx, by spanning the branch table's compensable range).
+struct AxisLoop {
+  LoopParams loop{};
+  std::optional<FamilySpec> family;
+};
+
+/// A loop object of docs/loop-schema.md that the HCE can invert: a plain smooth loop (harmonic
+/// y, odd n) or {"family": …} of any family HceAxis::make(FamilyCurve) inverts. Refused, with
+/// the HCE's reason and the path: composites ("terms"), double and triple loops, loops whose
+/// branches are not one-to-one (relays, vertical sides).
+AxisLoop read_loop(const nlohmann::json& j, const std::string& path);
+/// The loop object: the family form when `family` is set, else the plain one.
+nlohmann::json loop_json(const LoopParams& loop, const std::optional<FamilySpec>& family);
+
+/// A minor-loop law {"law": "scaled" | "congruent", "p": 0.5 … 4} (p: the scaled law's
+/// exponent, kept but unused by the congruent law).
+void read_minor_loop(const nlohmann::json& j, const std::string& path, HceOptions& out);
+nlohmann::json minor_loop_json(const HceOptions& o);  ///< {"law", "p"}
+
+/// A model profile: x, y (loop objects), minor_loops {x, y}, minor_split_exponent (p of both
+/// axes; reads back as X's), description, creep (reserved: null or absent only).
+void read_profile(const nlohmann::json& j, const std::string& path, config::ModelProfile& out);
+nlohmann::json profile_json(const config::ModelProfile& p);  ///< the profile object
+
+/// The model in use: the profile's members (no description) and hce_enabled.
+void read_model(const nlohmann::json& j, const std::string& path, engine::Settings& out);
+/// The model object: x, y, minor_loops, minor_split_exponent, hce_enabled, profile.
+nlohmann::json model_json(const engine::Settings& s);
+/// What tunables.json's "model" holds after a model change: x, y, minor_loops,
+/// minor_split_exponent (read back by read_model).
+nlohmann::json model_patch(const engine::Settings& s);
+
+}  // namespace spmscan::api

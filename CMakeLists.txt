@@ -49,7 +49,8 @@ add_subdirectory(systemd)
 set(SPMSCAN_CONFIG_DIR "/etc/spmscand" CACHE PATH "Where the default config is installed")
 install(FILES config/spmscand.json DESTINATION ${SPMSCAN_CONFIG_DIR})
 install(FILES docs/api.md docs/loop-schema.md config/api-params.schema.json
-              config/loop-params.schema.json DESTINATION ${CMAKE_INSTALL_DOCDIR})
+              config/loop-params.schema.json config/profile.schema.json
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(SPMSCAN_TESTS)
   enable_testing()

@@ -57,9 +57,9 @@ TEST(ProfileSchema, MembersAndBoundsAreTheCodes) {
     listed.insert(l.get<std::string>());
   EXPECT_EQ(listed, laws);
   // The config's profiles and model.set use this definition.
-  EXPECT_EQ(source_json("spmscand.schema.json")["properties"]["profiles"]["additionalProperties"]
-                ["$ref"],
-            "profile.schema.json#/$defs/profile");
+  EXPECT_EQ(
+      source_json("spmscand.schema.json")["properties"]["profiles"]["additionalProperties"]["$ref"],
+      "profile.schema.json#/$defs/profile");
   EXPECT_EQ(source_json("api-params.schema.json")["$defs"]["model.set"]["properties"]["x"]["$ref"],
             "profile.schema.json#/$defs/axisLoop");
 }

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -12,7 +11,7 @@
 
 namespace spmscan {
 
-/// A ring of rows {sample index, up to kMaxInputs values}. Sized outside the RT thread
+/// A ring of rows {sample index, `inputs` values}. Sized outside the RT thread
 /// (configure); push() and drain() never allocate. push() and drain() run on one thread (the
 /// engine's RT thread calls write() and then read_inputs()). When the reader falls behind, the
 /// oldest rows are overwritten and counted in dropped().
@@ -20,22 +19,23 @@ class InputRing {
  public:
   /// Room for `rows` rows of `inputs` values each (non-RT).
   void configure(std::size_t rows, std::size_t inputs) {
-    rows_.assign(std::max<std::size_t>(rows, 1), Row{});
     inputs_ = std::min<std::size_t>(inputs, kMaxInputs);
+    sample_.assign(std::max<std::size_t>(rows, 1), 0);
+    values_.assign(sample_.size() * inputs_, 0.0);
     clear();
   }
   /// Forgets every pending row.
   void clear() noexcept { head_ = size_ = dropped_ = 0; }
   /// Appends a row; values holds at least inputs() values.
   void push(std::uint64_t sample, const double* values) noexcept {
-    if (size_ == rows_.size()) {  // the oldest row is lost
-      head_ = (head_ + 1) % rows_.size();
+    if (size_ == sample_.size()) {  // the oldest row is lost
+      head_ = (head_ + 1) % sample_.size();
       --size_;
       ++dropped_;
     }
-    Row& r = rows_[(head_ + size_) % rows_.size()];
-    r.sample = sample;
-    std::copy_n(values, inputs_, r.v.begin());
+    const std::size_t r = (head_ + size_) % sample_.size();
+    sample_[r] = sample;
+    std::copy_n(values, inputs_, values_.begin() + r * inputs_);
     ++size_;
   }
   /// Moves the oldest rows into `into` (as many as fit); returns the rows moved.
@@ -43,11 +43,11 @@ class InputRing {
     std::size_t n = std::min(size_, into.sample.size());
     if (inputs_ > 0) n = std::min(n, into.values.size() / inputs_);
     for (std::size_t r = 0; r < n; ++r) {
-      const Row& row = rows_[(head_ + r) % rows_.size()];
-      into.sample[r] = row.sample;
-      std::copy_n(row.v.begin(), inputs_, into.values.begin() + r * inputs_);
+      const std::size_t k = (head_ + r) % sample_.size();
+      into.sample[r] = sample_[k];
+      std::copy_n(values_.begin() + k * inputs_, inputs_, into.values.begin() + r * inputs_);
     }
-    head_ = (head_ + n) % rows_.size();
+    head_ = (head_ + n) % sample_.size();
     size_ -= n;
     return n;
   }
@@ -56,11 +56,8 @@ class InputRing {
   std::uint64_t dropped() const noexcept { return dropped_; }  ///< rows overwritten unread
 
  private:
-  struct Row {
-    std::uint64_t sample = 0;
-    std::array<double, kMaxInputs> v{};
-  };
-  std::vector<Row> rows_;
+  std::vector<std::uint64_t> sample_;
+  std::vector<double> values_;  // row-major, inputs_ per row
   std::size_t inputs_ = 0, head_ = 0, size_ = 0;
   std::uint64_t dropped_ = 0;
 };

@@ -94,7 +94,7 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   sensor_options_ = sensor;
   sensor_ = {PositionSensor(sensor, 0, sample_rate_hz), PositionSensor(sensor, 1, sample_rate_hz)};
   inject_ = inject;
-  inputs_.configure(2 * static_cast<std::size_t>(shared.fifo_samples), 2);
+  inputs_.configure(shared.fifo_samples, 2);  // the engine drains them after every write
   record_path_ = record_path;
   queue_ = record_path.empty() ? nullptr : std::make_unique<IoQueue>(queue);
   return std::nullopt;
@@ -186,7 +186,7 @@ void SimDriver::assume_outputs(const std::array<double, kChannels>& volts) {
 }
 
 bool SimDriver::read_back(std::array<double, kChannels>* volts) {
-  if (!active()) return false;
+  if (!x_) return false;  // unconfigured
   *volts = held_;
   return true;
 }

@@ -45,7 +45,8 @@ class SimDriver final : public EmulatedDac {
   /// 0 V, settled) instead of demagnetized at 0 V; once, then back to 0 V.
   void assume_outputs(const std::array<double, kChannels>& volts) override;
   /// The volts the sim holds on X, Y, Z: where activate() started it, then the last sample of
-  /// each reachable channel.
+  /// each reachable channel (also after deactivate(): a DAC holds its outputs). Not while
+  /// write() runs in another thread.
   bool read_back(std::array<double, kChannels>* volts) override;
   /// The sensor rows of the blocks written since the last call (RT-safe).
   std::size_t read_inputs(const InputRows& into) noexcept override;

@@ -37,7 +37,7 @@ if(SPMSCAN_CLI_TESTS)
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 endif()
 
-spmscan_test_suite(drivers spmscan_drivers)
+spmscan_test_suite(drivers spmscan_drivers spmscan_engine)
 spmscan_test_suite(engine spmscan_engine)
 spmscan_test_suite(rpc spmscan_rpc)
 spmscan_test_suite(service spmscan_service)

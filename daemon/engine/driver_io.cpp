@@ -13,9 +13,16 @@ DriverIo::DriverIo(const DriverInfo& info, std::size_t rows)
 void DriverIo::poll(Driver& d, Renderer& r, Status& st) noexcept {
   DriverFault f;
   while (d.poll_fault(&f)) {
-    if (st.driver_fault == DriverFaultKind::kNone) st.driver_fault = f.kind;
+    if (st.driver_fault == DriverFaultKind::kNone) {
+      st.driver_fault = f.kind;
+      st.driver_fault_sample = f.sample;
+    }
     unreachable_ = static_cast<ChannelMask>(unreachable_ | (kAllChannels & ~f.reachable));
     r.fault(Fault::kDriverFault);
+  }
+  if (st.state != State::kFault && unreachable_ == 0) {  // reset: the event is history
+    st.driver_fault = DriverFaultKind::kNone;
+    st.driver_fault_sample = 0;
   }
   st.unreachable_channels = unreachable_;
   if (unreachable_ != 0) st.parked = false;

@@ -77,6 +77,7 @@ struct Status {
   std::uint64_t commands_refused = 0;      ///< of those, refused by the state they met
   // The driver beyond its outputs (engine/driver_io.cpp).
   DriverFaultKind driver_fault = DriverFaultKind::kNone;  ///< the first fault event's kind
+  std::uint64_t driver_fault_sample = 0;                  ///< and its sample index
   ChannelMask unreachable_channels = 0;  ///< outputs the driver no longer reaches (bit c)
   bool has_position_sensor = false;      ///< sensor_x/y_nm hold the driver's sensor reading
   double sensor_x_nm = 0, sensor_y_nm = 0;

@@ -14,6 +14,31 @@ json pair_json(const AxisNm& a) {
   return {{"x", a.x}, {"y", a.y}};
 }
 
+// The driver beyond its outputs: its fault event, unreachable channels, sensor and latest inputs.
+json driver_status_json(const engine::Status& s, const DriverInfo& info) {
+  static constexpr const char* kNames[kChannels] = {"x", "y", "z"};
+  json fault = nullptr, sensor = nullptr, inputs = nullptr, unreachable = json::array();
+  if (s.driver_fault != DriverFaultKind::kNone) {
+    fault = {{"kind", driver_fault_name(s.driver_fault)},
+             {"text", driver_fault_text(s.driver_fault)},
+             {"sample", s.driver_fault_sample}};
+  }
+  for (int c = 0; c < kChannels; ++c)
+    if (s.unreachable_channels & channel_bit(static_cast<Channel>(c)))
+      unreachable.push_back(kNames[c]);
+  if (s.has_position_sensor) sensor = {{"x_nm", s.sensor_x_nm}, {"y_nm", s.sensor_y_nm}};
+  if (s.input_count > 0 && s.input_rows > 0) {
+    json values = json::object();
+    for (std::size_t k = 0; k < s.input_count && k < info.inputs.size(); ++k)
+      values[info.inputs[k].name] = s.inputs[k];
+    inputs = {{"sample", s.input_sample}, {"rows", s.input_rows}, {"values", values}};
+  }
+  return {{"fault", fault},
+          {"unreachable_channels", unreachable},
+          {"sensor", sensor},
+          {"inputs", inputs}};
+}
+
 json stage_json(const engine::StageTimes& t) {
   return {{"trajectory_ns", t.trajectory_ns},
           {"window_ns", t.window_ns},
@@ -71,6 +96,9 @@ json info_json(const Context& ctx) {
                         {"park_V", ch.park_V},
                         {"resolution_V", ch.resolution_V}});
   }
+  json inputs = json::array();
+  for (const InputInfo& in : d.inputs)
+    inputs.push_back({{"name", in.name}, {"unit", in.unit}});
   const engine::RtReport& rt = ctx.engine.rt_report();
   const engine::EngineSetup& setup = ctx.engine.setup();
   const double uptime =
@@ -83,7 +111,11 @@ json info_json(const Context& ctx) {
             {"channels", channels},
             {"max_update_rate_hz", d.max_update_rate_hz},
             {"fifo_samples", d.fifo_samples},
-            {"has_true_position", d.has_true_position}}},
+            {"has_true_position", d.has_true_position},
+            {"has_position_sensor", d.has_position_sensor},
+            {"can_read_back", d.can_read_back},
+            {"inputs", inputs},
+            {"input_latency_samples", d.input_latency_samples}}},
           {"rt",
            {{"sched_fifo", rt.sched_fifo},
             {"sched_reason", rt.sched_reason},
@@ -128,6 +160,7 @@ json status_json(const Context& ctx) {
         {"parked", s.parked}}},
       {"targets", {{"x_nm", s.target_x_nm}, {"y_nm", s.target_y_nm}}},
       {"true_position", true_position},
+      {"driver", driver_status_json(s, ctx.engine.driver_info())},
       {"scan", {{"frame", s.frame}, {"line", s.line}, {"progress", s.frame_progress}}},
       {"drift",
        {{"components",

@@ -5,7 +5,9 @@
 # underrun samples in all five loaded runs. One JSON figure per line on stdout.
 # Usage: bench/underrun.sh [--quick] [BUILD_DIR] (default build-bench; spmscand and bench_daemon
 # built). --quick: 3 runs of 5 s (a smoke test while developing, not the figure).
-# UNDERRUN_RUNS and UNDERRUN_SECONDS override the counts. Timings are reported, never asserted.
+# UNDERRUN_RUNS and UNDERRUN_SECONDS override the counts; UNDERRUN_SWEEP=0 measures the default
+# only (the sweep costs (1 + runs) × seconds per lead tried); UNDERRUN_LEADS="12 8" tries only
+# those leads below the default. Timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${UNDERRUN_RUNS:-5}
@@ -48,7 +50,7 @@ trap cleanup EXIT
 
 # run_once LEAD LOADED: the default config with engine.lead_periods = LEAD, scanning its default
 # frame for $secs s (with stress-ng on every core when LOADED is 1); prints
-# "underrun_samples samples overruns fault".
+# "underrun_samples samples overruns wake_latency_max_us fault".
 run_once() {
   "$client" config config/spmscand.json "{\"engine\": {\"lead_periods\": $1},
     \"api\": {\"socket_path\": \"$sock\"}, \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
@@ -73,36 +75,46 @@ run_once() {
   kill -TERM "$pid"
   wait "$pid" || echo "underrun: spmscand exited with $?" >&2
   pid=""
-  jq -r '[.underrun_samples, .samples, .overruns, .fault.text] | @tsv' "$tmp/status.json"
+  jq -r '[.underrun_samples, .samples, .overruns, .wake_latency.max_us, .fault.text] | @tsv' \
+    "$tmp/status.json"
 }
 
 # measure LEAD LABEL [FIRST_FAIL]: one unloaded run and $runs loaded runs (with FIRST_FAIL = 1,
 # stopping at the first loaded run with underruns); sets $baseline, $loaded (comma-separated
 # underrun samples per run), $worst (their maximum) and prints the figure.
 measure() {
-  local lead=$1 line u n o f
+  local lead=$1 line u n o w f
   line=$(run_once "$lead" 0)
-  read -r baseline n o f <<<"$line"
-  echo "underrun: lead $lead unloaded: underruns=$baseline samples=$n overruns=$o fault=$f" >&2
-  loaded="" worst=0
+  read -r baseline n o w f <<<"$line"
+  echo "underrun: lead $lead unloaded: underruns=$baseline samples=$n overruns=$o wake_max_us=$w fault=$f" >&2
+  loaded="" wakes="" worst=0
   for _ in $(seq "$runs"); do
     line=$(run_once "$lead" 1)
-    read -r u n o f <<<"$line"
-    echo "underrun: lead $lead loaded: underruns=$u samples=$n overruns=$o fault=$f" >&2
+    read -r u n o w f <<<"$line"
+    echo "underrun: lead $lead loaded: underruns=$u samples=$n overruns=$o wake_max_us=$w fault=$f" >&2
     loaded="$loaded${loaded:+,}$u"
+    wakes="$wakes${wakes:+,}$w"
     [ "$u" -gt "$worst" ] && worst=$u
     [ "${3:-0}" = 1 ] && [ "$worst" -gt 0 ] && break
   done
-  printf '{"name":"output underruns, %s config: lead %s × %s s period, %s driver, %s Hz, stress-ng on %s cores","value":%s,"unit":"samples","runs":[%s],"seconds_per_run":%s,"baseline":%s,"baseline_name":"the same config unloaded, one %s s run","statistic":"max of %s loaded runs"}\n' \
-    "$2" "$lead" "$period" "$driver" "$rate" "$cores" "$worst" "$loaded" "$secs" "$baseline" \
+  printf '{"name":"output underruns, %s config: lead %s × %s s period, %s driver, %s Hz, stress-ng on %s cores","value":%s,"unit":"samples","runs":[%s],"wake_latency_max_us":[%s],"seconds_per_run":%s,"baseline":%s,"baseline_name":"the same config unloaded, one %s s run","statistic":"max of %s loaded runs"}\n' \
+    "$2" "$lead" "$period" "$driver" "$rate" "$cores" "$worst" "$loaded" "$wakes" "$secs" "$baseline" \
     "$secs" "$(awk -F, '{print NF}' <<<"$loaded")"
 }
 
 # The default config, then the smallest lead with 0 in every loaded run: downwards from the
 # default while it holds, upwards when the default does not.
 measure "$default_lead" default
+[ "${UNDERRUN_SWEEP:-1}" = 0 ] && exit 0
 smallest=""
-if [ "$worst" -eq 0 ]; then
+if [ -n "${UNDERRUN_LEADS:-}" ]; then  # only these leads, largest first (a shorter sweep)
+  [ "$worst" -eq 0 ] && smallest=$default_lead
+  for lead in $(tr ' ' '\n' <<<"$UNDERRUN_LEADS" | sort -rn); do
+    measure "$lead" "default (lead changed)" 1
+    [ "$worst" -eq 0 ] || break
+    smallest=$lead
+  done
+elif [ "$worst" -eq 0 ]; then
   smallest=$default_lead
   for ((lead = default_lead - 1; lead >= 1; --lead)); do
     measure "$lead" "default (lead changed)" 1
@@ -115,5 +127,6 @@ else
     if [ "$worst" -eq 0 ]; then smallest=$lead; break; fi
   done
 fi
-printf '{"name":"smallest lead with 0 underrun samples in all %s loaded runs of %s s (%s Hz, %s s period, stress-ng on %s cores)","value":%s,"unit":"periods","baseline":%s,"baseline_name":"the default lead_periods","statistic":"smallest passing"}\n' \
-  "$runs" "$secs" "$rate" "$period" "$cores" "${smallest:-null}" "$default_lead"
+printf '{"name":"smallest lead with 0 underrun samples in all %s loaded runs of %s s (%s Hz, %s s period, stress-ng on %s cores%s)","value":%s,"unit":"periods","baseline":%s,"baseline_name":"the default lead_periods","statistic":"smallest passing"}\n' \
+  "$runs" "$secs" "$rate" "$period" "$cores" "${UNDERRUN_LEADS:+, of the leads $UNDERRUN_LEADS}" \
+  "${smallest:-null}" "$default_lead"

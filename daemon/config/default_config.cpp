@@ -8,8 +8,8 @@ const char* embedded_default() {
   return R"json({
   "engine": {
     "sample_rate_hz": 100000,
-    "period_s": 0.001,
-    "lead_periods": 4,
+    "period_s": 0.004,
+    "lead_periods": 32,
     "rt_priority": 80,
     "lock_memory": true,
     "cpu": -1,
@@ -19,7 +19,7 @@ const char* embedded_default() {
   },
   "driver": {
     "name": "sim",
-    "options": {}
+    "options": { "fifo_samples": 16384 }
   },
   "voltage_reference": "amplifier_output",
   "limits": {

@@ -135,6 +135,84 @@ double step_of(const std::string& key, double value, const fit_detail::FamilyDat
   return kRelStep * std::max(std::abs(value), unit);
 }
 
+// The family's real parameters (integers and booleans keep their values) and their steps at
+// the values of `base`.
+void real_keys(const FamilyInfo& info, const FamilySpec& base, const fit_detail::FamilyData& d,
+               std::vector<std::string>& keys, std::vector<double>& steps) {
+  for (const FamilyParam& p : info.params) {
+    if (p.kind != ParamKind::kReal) continue;
+    keys.emplace_back(p.key);
+    steps.push_back(step_of(p.key, base.get(p.key), d));
+  }
+}
+
+// The anchor counts as a measurement of its own standard error among residuals of the noise
+// of y (weight σ_y/σ_bx in coordinates scaled by bx and by), as fit_loop's extent anchors.
+fit_detail::BxAnchor bx_anchor(const fit_detail::FamilyData& d) {
+  const double w =
+      std::clamp(std::max(d.noise_y / d.by, kMinRelNoise) / std::max(d.bx_se / d.bx, kMinRelSe),
+                 1.0, kMaxAnchorWeight);
+  return {d.bx, w * d.by / d.bx};
+}
+
+// Levenberg–Marquardt from v to its optimum (in place): iterations and convergence in `out`.
+void minimize(const FamilyResiduals& res, const fit_detail::FamilyData& d,
+              const FamilyFitOptions& options, Eigen::VectorXd& v, FamilyFitResult& out) {
+  LmFunctor f{res, kPenalty * d.by};
+  Eigen::LevenbergMarquardt<LmFunctor> lm(f);
+  // Converged once a step would lower the sum of squares by less than ~1 % of one point's
+  // share, as fit_loop's runs.
+  lm.parameters.ftol = std::clamp(0.01 / static_cast<double>(res.size()), 1e-10, 1e-4);
+  lm.parameters.maxfev = 10 * options.max_iterations;
+  using Status = Eigen::LevenbergMarquardtSpace::Status;
+  Status st = lm.minimizeInit(v);
+  while (st != Status::ImproperInputParameters && out.iterations < options.max_iterations) {
+    st = lm.minimizeOneStep(v);
+    ++out.iterations;
+    if (st != Status::Running) break;
+  }
+  out.converged = st != Status::Running && st != Status::ImproperInputParameters &&
+                  st != Status::TooManyFunctionEvaluation && st != Status::UserAsked;
+}
+
+// Errors (2020:90) over all points `rp`, on the branches of the fit.
+void set_errors(FamilyFitResult& out, const Eigen::VectorXd& rp, double by,
+                std::span<const double> x, const Directions& xd) {
+  const double bx = out.spec.get("bx");
+  const Eigen::Index n = rp.size();
+  ApproximationErrors& e = out.errors;
+  e.max_abs = rp.cwiseAbs().maxCoeff();
+  e.max_rel_percent = e.max_abs / by * 100.0;
+  e.mean_rel_percent = rp.cwiseAbs().mean() / (2.0 * by) * 100.0;
+  e.rms = std::sqrt(rp.squaredNorm() / static_cast<double>(n));
+  e.points = static_cast<int>(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (xd.dir[static_cast<std::size_t>(i)] > 0) ++e.ascending_points;
+    if (std::abs(x[static_cast<std::size_t>(i)]) > bx) ++e.beyond_range_points;
+  }
+}
+
+// Standard errors s²·(JᵀJ)⁻¹, J of the points and the anchor.
+void set_standard_errors(FamilyFitResult& out, const FamilyResiduals& res, const Eigen::VectorXd& v,
+                         const Eigen::VectorXd& rp) {
+  const auto n = rp.size();
+  const auto k = static_cast<Eigen::Index>(out.keys.size());
+  const double dof = static_cast<double>(std::max<Eigen::Index>(n - k, 1));
+  const double s2 = rp.squaredNorm() / dof;
+  out.residual_std = std::sqrt(s2);
+  Eigen::MatrixXd jac;
+  out.standard_errors.assign(out.keys.size(), std::numeric_limits<double>::infinity());
+  if (res.jacobian(v, jac)) {
+    std::vector<bool> unknown;
+    const Eigen::MatrixXd cov = fit_detail::covariance(jac, s2, unknown);
+    for (Eigen::Index q = 0; q < k; ++q) {
+      if (!unknown[static_cast<std::size_t>(q)]) {
+        out.standard_errors[static_cast<std::size_t>(q)] = std::sqrt(cov(q, q));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Result<FamilyFitResult> fit_family(std::span<const double> x, std::span<const double> y,
@@ -148,21 +226,12 @@ Result<FamilyFitResult> fit_family(std::span<const double> x, std::span<const do
   if (!data) return data.error();
   const fit_detail::FamilyData& d = data.value();
 
-  // Every real parameter of the family is fitted; integers and booleans keep their values.
+  // Every real parameter of the family is fitted, from the start family_start finds.
   const FamilySpec base = validate_family(default_family_spec(*info.value())).value();
   std::vector<std::string> keys;
   std::vector<double> steps;
-  for (const FamilyParam& p : info.value()->params) {
-    if (p.kind != ParamKind::kReal) continue;
-    keys.emplace_back(p.key);
-    steps.push_back(step_of(p.key, base.get(p.key), d));
-  }
-  // The anchor counts as a measurement of its own standard error among residuals of the noise
-  // of y (weight σ_y/σ_bx in coordinates scaled by bx and by), as fit_loop's extent anchors.
-  const double w =
-      std::clamp(std::max(d.noise_y / d.by, kMinRelNoise) / std::max(d.bx_se / d.bx, kMinRelSe),
-                 1.0, kMaxAnchorWeight);
-  const fit_detail::BxAnchor anchor{d.bx, w * d.by / d.bx};
+  real_keys(*info.value(), base, d, keys, steps);
+  const fit_detail::BxAnchor anchor = bx_anchor(d);
   FamilyResiduals res(base, keys, {}, x, y, xd.dir, anchor);
   const auto start = fit_detail::family_start(res, base, d);
   if (!start) return start.error();
@@ -173,61 +242,18 @@ Result<FamilyFitResult> fit_family(std::span<const double> x, std::span<const do
   FamilyFitResult out;
   out.keys = keys;
   out.start_values.assign(start.value().begin(), start.value().end());
-  LmFunctor f{res, kPenalty * d.by};
-  Eigen::LevenbergMarquardt<LmFunctor> lm(f);
-  // Converged once a step would lower the sum of squares by less than ~1 % of one point's
-  // share, as fit_loop's runs.
-  lm.parameters.ftol = std::clamp(0.01 / static_cast<double>(res.size()), 1e-10, 1e-4);
-  lm.parameters.maxfev = 10 * options.max_iterations;
   Eigen::VectorXd v = start.value();
-  using Status = Eigen::LevenbergMarquardtSpace::Status;
-  Status st = lm.minimizeInit(v);
-  while (st != Status::ImproperInputParameters && out.iterations < options.max_iterations) {
-    st = lm.minimizeOneStep(v);
-    ++out.iterations;
-    if (st != Status::Running) break;
-  }
-  out.converged = st != Status::Running && st != Status::ImproperInputParameters &&
-                  st != Status::TooManyFunctionEvaluation && st != Status::UserAsked;
-
+  minimize(res, d, options, v, out);
   const auto curve = make_family(res.spec(v));
   if (!curve) return curve.error();  // LM accepts only valid steps from a valid start
   const FamilyCurve& c = *curve.value();
   out.spec = c.spec();
 
-  // Errors (2020:90) over all points, on the branches of the fit.
-  const auto n = static_cast<Eigen::Index>(res.points());
   Eigen::VectorXd r(static_cast<Eigen::Index>(res.size()));
   res.eval(v, r);
-  const Eigen::VectorXd rp = r.head(n);
-  const double by = c.y_scale(), bx = out.spec.get("bx");
-  ApproximationErrors& e = out.errors;
-  e.max_abs = rp.cwiseAbs().maxCoeff();
-  e.max_rel_percent = e.max_abs / by * 100.0;
-  e.mean_rel_percent = rp.cwiseAbs().mean() / (2.0 * by) * 100.0;
-  e.rms = std::sqrt(rp.squaredNorm() / static_cast<double>(n));
-  e.points = static_cast<int>(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (xd.dir[static_cast<std::size_t>(i)] > 0) ++e.ascending_points;
-    if (std::abs(x[static_cast<std::size_t>(i)]) > bx) ++e.beyond_range_points;
-  }
-
-  // Standard errors s²·(JᵀJ)⁻¹, J of the points and the anchor.
-  const auto k = static_cast<Eigen::Index>(keys.size());
-  const double dof = static_cast<double>(std::max<Eigen::Index>(n - k, 1));
-  const double s2 = rp.squaredNorm() / dof;
-  out.residual_std = std::sqrt(s2);
-  Eigen::MatrixXd jac;
-  out.standard_errors.assign(keys.size(), std::numeric_limits<double>::infinity());
-  if (res.jacobian(v, jac)) {
-    std::vector<bool> unknown;
-    const Eigen::MatrixXd cov = fit_detail::covariance(jac, s2, unknown);
-    for (Eigen::Index q = 0; q < k; ++q) {
-      if (!unknown[static_cast<std::size_t>(q)]) {
-        out.standard_errors[static_cast<std::size_t>(q)] = std::sqrt(cov(q, q));
-      }
-    }
-  }
+  const Eigen::VectorXd rp = r.head(static_cast<Eigen::Index>(res.points()));
+  set_errors(out, rp, c.y_scale(), x, xd);
+  set_standard_errors(out, res, v, rp);
   return out;
 }
 

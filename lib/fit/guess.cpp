@@ -3,10 +3,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "model/param_check.hpp"
 
 namespace spmscan::fit_detail {
 namespace {
@@ -110,12 +111,6 @@ double median(std::vector<double>& v) {
   return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
-std::string num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // Below this fraction of bx the split is taken as noise around an unsplit loop.
 constexpr double kMinSplit = 0.01;
 
@@ -158,7 +153,7 @@ Result<Theta> initial_guess(std::span<const double> x, std::span<const double> y
     const double x_up = median(up), x_down = median(down);
     a = 0.5 * (x_up - x_down);
     if (a < -kMinSplit * p[kBx]) {
-      return ParamError{"a", num(a), "a ≥ 0: a loop that runs counter-clockwise",
+      return ParamError{"a", check::num(a), "a ≥ 0: a loop that runs counter-clockwise",
                         "the branch rising in y crosses y0 left of the falling one, so the loop "
                         "runs clockwise: negate x (or y) before fitting"};
     }

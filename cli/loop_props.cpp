@@ -11,13 +11,12 @@
 #include "model/fourier.hpp"
 #include "model/loop.hpp"
 #include "model/properties.hpp"
+#include "model/units.hpp"
 
 namespace spmscan::cli {
 namespace {
 
 using ojson = nlohmann::ordered_json;
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 struct PropsOptions {
   std::string out = "-";
@@ -84,7 +83,7 @@ void linearization(const HarmonicLinearization& h, const char* method, ojson& j,
   j["q_bx"] = h.q_bx;
   j["qhat_bx"] = h.qhat_bx;
   j["amplitude"] = h.amplitude;
-  j["phase_deg"] = h.phase_rad * kDeg;
+  j["phase_deg"] = h.phase_rad * kDegPerRad;
   methods["harmonic_linearization"] = method;
 }
 
@@ -124,7 +123,7 @@ ojson plain_props(const LoopParams& p, ojson j) {
   j["spontaneous_polarization"] = spontaneous_polarization(p);
   methods["spontaneous_polarization"] = "closed form by(1 − 1/n) (1995:14)";
   if (loop_type(p.n) == LoopType::kLeaf) {
-    j["beta_deg"] = leaf_beta(p) * kDeg;
+    j["beta_deg"] = leaf_beta(p) * kDegPerRad;
     methods["beta_deg"] = "atan(by/bx) (1995 Table I)";
   }
   if (const auto s = area_closed(p)) {

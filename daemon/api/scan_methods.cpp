@@ -3,14 +3,13 @@
 
 #include "api/handlers.hpp"
 #include "api/settings_json.hpp"
+#include "model/units.hpp"
 
 namespace spmscan::api {
 
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // A state command of the engine: no params, true when accepted.
 void add_command(rpc::Server& server, Context& ctx, const std::string& name,

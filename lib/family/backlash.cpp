@@ -6,6 +6,7 @@
 
 #include "family/triangle_corners.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
@@ -15,7 +16,6 @@ using check::num;
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // Relative slack of the whisker rule, so that β computed from tanβ = by/(bx − a) and printed in
 // degrees still counts as "no whiskers" rather than "negative whiskers".
 constexpr double kWhiskerSlack = 1e-12;
@@ -50,17 +50,18 @@ Result<BacklashShape> check_backlash_shape(const BacklashShape& s, const char* b
     const double need = s.by / (s.bx - s.a);  // tanβ of the loop without whiskers
     if (!(s.tan_beta >= need * (1.0 - kWhiskerSlack))) {
       const bool by_beta = *beta_key != '\0';
-      return bad(by_beta ? beta_key : "a", by_beta ? std::atan(s.tan_beta) * kDeg : s.a,
-                 by_beta ? "beta_deg ≥ atan(by/(bx − a)) = " + num(std::atan(need) * kDeg) + "°"
-                         : "a ≤ bx − by/tanβ = " + num(s.bx - s.by / s.tan_beta),
+      return bad(by_beta ? beta_key : "a", by_beta ? std::atan(s.tan_beta) * kDegPerRad : s.a,
+                 by_beta
+                     ? "beta_deg ≥ atan(by/(bx − a)) = " + num(std::atan(need) * kDegPerRad) + "°"
+                     : "a ≤ bx − by/tanβ = " + num(s.bx - s.by / s.tan_beta),
                  "whiskers of length ≥ 0 need (bx − a)·tanβ ≥ by, i.e. the trp_s shift of "
                  "(2020:47) at most d/2 of (2020:48)");
     }
   }
   if (!(s.amplitude() > 0.0)) {
     // The whisker lines y = x·tanγ ± (by − bx·tanγ) would cross: no loop.
-    return bad(gamma_key, std::atan(s.tan_gamma) * kDeg,
-               "gamma_deg < atan(by/bx) = " + num(std::atan(s.by / s.bx) * kDeg) + "°",
+    return bad(gamma_key, std::atan(s.tan_gamma) * kDegPerRad,
+               "gamma_deg < atan(by/bx) = " + num(std::atan(s.by / s.bx) * kDegPerRad) + "°",
                "the whiskers of slope γ must pass below the saturation point (by > bx·tanγ)");
   }
   return s;

@@ -7,12 +7,11 @@
 
 #include "family/backlash.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // What a Fig. 20 loop takes as keys and what it fixes.
@@ -89,7 +88,7 @@ Result<std::shared_ptr<const FamilyCurve>> make_fig20(Fig20 loop, const FamilySp
   std::vector<DerivedValue> extra;
   s.bx = r.relay && r.no_whiskers ? s.a : spec.get("bx");
   if (r.relay && r.no_whiskers) extra.push_back({"bx", s.bx, "bx = a: relay without whiskers"});
-  if (r.gamma_key) s.tan_gamma = std::tan(spec.get("gamma_deg") * kDeg);
+  if (r.gamma_key) s.tan_gamma = std::tan(spec.get("gamma_deg") * kRadPerDeg);
   const char* beta_key = "";
   if (!r.relay && r.no_whiskers) {
     if (!(s.a < s.bx)) {
@@ -97,11 +96,11 @@ Result<std::shared_ptr<const FamilyCurve>> make_fig20(Fig20 loop, const FamilySp
                         "without whiskers tanβ = by/(bx − a) (text after 2020:53)");
     }
     s.tan_beta = s.by / (s.bx - s.a);
-    extra.push_back({"beta_deg", std::atan(s.tan_beta) / kDeg,
+    extra.push_back({"beta_deg", std::atan(s.tan_beta) / kRadPerDeg,
                      "β from tanβ = by/(bx − a): no whiskers (text after 2020:53)"});
   } else if (!r.relay) {
     const double beta = spec.get("beta_deg");
-    s.tan_beta = beta == 90.0 ? kInf : std::tan(beta * kDeg);
+    s.tan_beta = beta == 90.0 ? kInf : std::tan(beta * kRadPerDeg);
     beta_key = "beta_deg";
   }
   auto checked = check_backlash_shape(s, beta_key, r.gamma_key ? "gamma_deg" : "");

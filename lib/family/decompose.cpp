@@ -9,6 +9,7 @@
 #include "family/backlash.hpp"
 #include "family/pulse.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
@@ -16,8 +17,6 @@ using check::bad;
 using check::num;
 
 namespace {
-
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 // The loops of Fig. 20: all of them split by (a, bx, by) proportionally.
 const std::set<std::string> kFig20{"backlash_gain",
@@ -89,11 +88,11 @@ Result<std::array<FamilySpec, 2>> decompose(const FamilySpec& loop, double a1, d
   parts[0].values["a"] = a1, parts[0].values["bx"] = b1x, parts[0].values["by"] = b1y;
   parts[1].values["a"] = a - a1, parts[1].values["bx"] = bx - b1x, parts[1].values["by"] = by - b1y;
   if (backlash) {
-    const double T = kPulsePeriod, tb = std::tan(v->get("beta_deg") / kDeg);
+    const double T = kPulsePeriod, tb = std::tan(v->get("beta_deg") / kDegPerRad);
     const double d = T * (bx * tb - by) / (2.0 * bx * tb);  // (2020:51)
     for (FamilySpec& p : parts) {
       const double t = T * p.get("by") / ((T - 2.0 * d) * p.get("bx"));  // Fig. 21б
-      p.values["beta_deg"] = std::atan(t) * kDeg;
+      p.values["beta_deg"] = std::atan(t) * kDegPerRad;
     }
   }
   return checked(std::move(parts));

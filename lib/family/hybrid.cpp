@@ -5,12 +5,11 @@
 #include <numbers>
 
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::optional<ParamError> check_bx(double a, double bx) {
   if (bx >= a) return std::nullopt;
@@ -28,7 +27,7 @@ HybridFamily::HybridFamily(const FamilyInfo& info, FamilySpec spec)
       a_(this->spec().get("a")),
       bx_(this->spec().get("bx")),
       by_(this->spec().get("by")),
-      tan_theta_(std::tan(this->spec().get("theta_deg") * kDeg)),
+      tan_theta_(std::tan(this->spec().get("theta_deg") * kRadPerDeg)),
       n_(this->spec().get_int("n")) {
   set_frame(trp_s_corners(0.0, kThreeToOneBase));
 }
@@ -66,9 +65,9 @@ HybridGeneralFamily::HybridGeneralFamily(const FamilyInfo& info, FamilySpec spec
       a_(this->spec().get("a")),
       bx_(this->spec().get("bx")),
       by_(this->spec().get("by")),
-      tan_theta_(std::tan(this->spec().get("theta_deg") * kDeg)),
-      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kDeg)),
-      tan_kappa_(std::tan(this->spec().get("kappa_deg") * kDeg)),
+      tan_theta_(std::tan(this->spec().get("theta_deg") * kRadPerDeg)),
+      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kRadPerDeg)),
+      tan_kappa_(std::tan(this->spec().get("kappa_deg") * kRadPerDeg)),
       n_(this->spec().get_int("n")),
       k_(this->spec().get_int("k")) {
   set_frame(trp_s_corners(0.0, kThreeToOneBase));

@@ -10,6 +10,7 @@
 #include "family/shifted_solved_loop.hpp"
 #include "family/sum.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
@@ -18,7 +19,6 @@ using check::num;
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 // (2020:59): loop 1 reaches its upper base at the left end (a_h − w/2, h − w·tanγ/2) of the
 // shifted segment; on loop 1's own x = x̄/2 its side of slope β1 passes (a1, 0) there.
@@ -40,8 +40,8 @@ Pulse part_pulse(double a, double bxp, double byp, double t1, double tg) {
 // three-level loops), which (2020:47) allows but the backlash_gain table (a ≥ 0) does not.
 Result<std::shared_ptr<const FamilyCurve>> shifted_loop(const FamilySpec& part, int i) {
   const BacklashShape shape{part.get("a"), part.get("bx"), part.get("by"),
-                            std::tan(part.get("beta_deg") / kDeg),
-                            std::tan(part.get("gamma_deg") / kDeg)};
+                            std::tan(part.get("beta_deg") / kDegPerRad),
+                            std::tan(part.get("gamma_deg") / kDegPerRad)};
   auto checked = check_backlash_shape(shape, "beta_deg", "gamma_deg");
   if (!checked) {
     ParamError e = checked.error();
@@ -70,8 +70,8 @@ FamilySpec shifted_part(const ShiftedGeometry& g, const ShiftedSolution& s, int 
           {{"a", i == 1 ? s.a1 : s.a2},
            {"bx", g.bx / 2.0},
            {"by", i == 1 ? s.b1y : g.by - s.b1y},
-           {"beta_deg", s.beta1 * kDeg},
-           {"gamma_deg", g.gamma * kDeg}},
+           {"beta_deg", s.beta1 * kDegPerRad},
+           {"gamma_deg", g.gamma * kDegPerRad}},
           {}};
 }
 
@@ -136,8 +136,8 @@ namespace {
 ShiftedGeometry geometry(const FamilySpec& spec) {
   return {spec.get("w"),
           spec.get("h"),
-          spec.get("beta_deg") / kDeg,
-          spec.get("gamma_deg") / kDeg,
+          spec.get("beta_deg") / kDegPerRad,
+          spec.get("gamma_deg") / kDegPerRad,
           spec.get("bx"),
           spec.get("by"),
           spec.get("a_h")};
@@ -149,7 +149,7 @@ Result<std::shared_ptr<const FamilyCurve>> build(const char* family, const Famil
                                                  const std::string& field,
                                                  std::vector<DerivedValue> fixed = {}) {
   if (!(std::tan(g.gamma) < std::tan(g.beta))) {
-    return check::bad("gamma_deg", g.gamma * kDeg, "gamma_deg < beta_deg",
+    return check::bad("gamma_deg", g.gamma * kDegPerRad, "gamma_deg < beta_deg",
                       "the whiskers must be flatter than the sides");
   }
   auto s = solve_shifted(g, field);
@@ -162,7 +162,8 @@ Result<std::shared_ptr<const FamilyCurve>> build(const char* family, const Famil
       {"a2", s->a2, "split a2 of loop 2, solved from (2020:60)"},
       {"b1y", s->b1y, "saturation y of loop 1, solved from (2020:60)"},
       {"b2y", g.by - s->b1y, "saturation y of loop 2: by − b1y"},
-      {"beta1_deg", s->beta1 * kDeg, "slope β1 = β2 of the two loops, solved from (2020:60)"}};
+      {"beta1_deg", s->beta1 * kDegPerRad,
+       "slope β1 = β2 of the two loops, solved from (2020:60)"}};
   derived.insert(derived.end(), fixed.begin(), fixed.end());
   return SolvedLoop::of(*family_by_name(family), spec, sum.value(), std::move(derived), sub_loops);
 }

@@ -9,13 +9,13 @@
 
 #include "family/triangle_corners.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace
 
@@ -35,9 +35,10 @@ ThresholdFamily::ThresholdFamily(const FamilySpec& spec, BacklashShape s)
 
 Result<std::shared_ptr<const FamilyCurve>> ThresholdFamily::make(const FamilySpec& spec) {
   const double beta = spec.get("beta_deg");
-  BacklashShape s{spec.get("a"), spec.get("bx"), spec.get("by"),
-                  beta == 90.0 ? std::numeric_limits<double>::infinity() : std::tan(beta * kDeg),
-                  std::tan(spec.get("gamma_deg") * kDeg)};
+  BacklashShape s{
+      spec.get("a"), spec.get("bx"), spec.get("by"),
+      beta == 90.0 ? std::numeric_limits<double>::infinity() : std::tan(beta * kRadPerDeg),
+      std::tan(spec.get("gamma_deg") * kRadPerDeg)};
   if (!(s.a < s.bx)) {
     return check::bad("a", s.a, "a < bx = " + check::num(s.bx),
                       "the denominator (a − bx)·tanβ + bx·tanγ of (2020:54) must stay < 0");

@@ -6,12 +6,11 @@
 #include <numbers>
 
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // |v| with the right-hand slope at v = 0 (the side the pulse moves to).
 double abs_right(double v) {
@@ -33,7 +32,7 @@ TrapezoidGainFamily::TrapezoidGainFamily(const FamilyInfo& info, FamilySpec spec
     : FramedCurve(info, std::move(spec)),
       shape_(shape),
       bx_(this->spec().get("bx")),
-      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kDeg)) {
+      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kRadPerDeg)) {
   set_frame(shape_.corner_candidates());
 }
 
@@ -65,7 +64,7 @@ BacklashBacklashGainFamily::BacklashBacklashGainFamily(const FamilyInfo& info, F
       a_(this->spec().get("a")),
       bx_(this->spec().get("bx")),
       by_(this->spec().get("by")),
-      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kDeg)) {
+      tan_gamma_(std::tan(this->spec().get("gamma_deg") * kRadPerDeg)) {
   // The corners of (2020:31) and the kinks of |trp_s| at its zeros α = 0, T/2.
   std::vector<double> c = trp_s_corners(0.0, kThreeToOneBase);
   c.push_back(0.0);

@@ -5,19 +5,18 @@
 #include <numbers>
 
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
-namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-}  // namespace
+namespace {}  // namespace
 
 TrapezoidRotationFamily::TrapezoidRotationFamily(const FamilyInfo& info, FamilySpec spec)
     : FramedCurve(info, std::move(spec)),
       a_(this->spec().get("a")),
       bx_(this->spec().get("bx")),
       by_(this->spec().get("by")),
-      gamma_(this->spec().get("gamma_deg") * kDeg),
+      gamma_(this->spec().get("gamma_deg") * kRadPerDeg),
       beta_(std::atan2(by_, bx_ - a_)),
       tan_beta_(by_ / (bx_ - a_)),
       tan_gamma_(std::tan(gamma_)) {
@@ -30,7 +29,7 @@ Result<std::shared_ptr<const FamilyCurve>> TrapezoidRotationFamily::make(const F
     return check::bad("bx", bx, "bx > a = " + check::num(a),
                       "bx must exceed a: tanβ = by/(bx − a) (2020:35)");
   }
-  const double beta_deg = std::atan2(by, bx - a) / kDeg;
+  const double beta_deg = std::atan2(by, bx - a) / kRadPerDeg;
   if (!(spec.get("gamma_deg") < beta_deg)) {
     return check::bad("gamma_deg", spec.get("gamma_deg"), "gamma_deg < β = " + check::num(beta_deg),
                       "the gain γ must stay below the slope β = atan(by/(bx − a)) of the sides");
@@ -63,7 +62,7 @@ std::optional<FamilyArea> TrapezoidRotationFamily::area_closed() const {
 }
 
 std::vector<DerivedValue> TrapezoidRotationFamily::derived() const {
-  return {{"beta_deg", beta_ / kDeg, "slope β of the sides, tanβ = by/(bx − a) (2020:35)"}};
+  return {{"beta_deg", beta_ / kRadPerDeg, "slope β of the sides, tanβ = by/(bx − a) (2020:35)"}};
 }
 
 }  // namespace spmscan

@@ -8,13 +8,13 @@
 #include "family/triangle_corners.hpp"
 #include "model/jet.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // Below this |denominator| of (2020:23) â, b̂x blow up past any useful range (as for the smooth
 // loop).
 constexpr double kMinDenominator = 1e-9;
@@ -89,9 +89,9 @@ std::vector<DerivedValue> TriangleFamily::derived() const {
   std::vector<DerivedValue> out{{"a_hat", a_hat_, "corrected â (2020:23 on tri pulses)"},
                                 {"bx_hat", bx_hat_, "corrected b̂x (2020:23 on tri pulses)"}};
   if (piecewise_linear()) {
-    out.push_back({"beta_deg", std::atan2(by_, bx_hat_ - a_hat_) * kDeg,
+    out.push_back({"beta_deg", std::atan2(by_, bx_hat_ - a_hat_) * kDegPerRad,
                    "slope β of the side ending at (bx, by): tanβ = by/(b̂x − â) (2020:41)"});
-    out.push_back({"gamma_deg", std::atan2(by_, bx_hat_ + a_hat_) * kDeg,
+    out.push_back({"gamma_deg", std::atan2(by_, bx_hat_ + a_hat_) * kDegPerRad,
                    "gain γ of the side leaving (−bx, −by): tanγ = by/(b̂x + â) (2020:41)"});
   }
   return out;

@@ -5,23 +5,23 @@
 #include <numbers>
 
 #include "family/backlash.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 Result<std::shared_ptr<const FamilyCurve>> make_triangle_backlash_gain(const FamilySpec& spec) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
   BacklashShape s{spec.get("a"),
                   spec.get("bx"),
                   spec.get("by"),
-                  std::tan(spec.get("beta_deg") * kDeg),
+                  std::tan(spec.get("beta_deg") * kRadPerDeg),
                   0.0,
                   BacklashForm::kTriangle46};
   s.tan_gamma = 2.0 * s.by / s.bx - s.tan_beta;  // 2by/bx = tanβ + tanγ (after 2020:46)
   auto checked = check_backlash_shape(s, "beta_deg", "beta_deg");
   if (!checked) return checked.error();
-  return BacklashFamily::of(
-      *family_by_name("triangle_backlash_gain"), spec, checked.value(),
-      {{"gamma_deg", std::atan(s.tan_gamma) / kDeg, "γ from 2by/bx = tanβ + tanγ (2020:46)"}});
+  return BacklashFamily::of(*family_by_name("triangle_backlash_gain"), spec, checked.value(),
+                            {{"gamma_deg", std::atan(s.tan_gamma) / kRadPerDeg,
+                              "γ from 2by/bx = tanβ + tanγ (2020:46)"}});
 }
 
 }  // namespace spmscan

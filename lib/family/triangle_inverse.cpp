@@ -7,13 +7,13 @@
 
 #include "family/triangle_corners.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 // Denominators of (2020:43–44) closer to 0 than this make â or b̂y useless.
 constexpr double kMinDenominator = 1e-9;
 
@@ -85,12 +85,13 @@ std::optional<FamilyArea> TriangleInverseFamily::area_closed() const {
 }
 
 std::vector<DerivedValue> TriangleInverseFamily::derived() const {
-  return {{"alpha_a_rad", a_ * kT / (4.0 * bx_), "α_a = aT/(4bx), where x reaches a (2020:44)"},
-          {"a_hat", a_hat_, "corrected â (2020:44)"},
-          {"by_hat", by_hat_, "corrected b̂y (2020:44)"},
-          {"beta_deg", std::atan2(by_hat_, bx_ - a_hat_) * kDeg, "tanβ = b̂y/(bx − â) (2020:45)"},
-          {"gamma_deg", std::atan2(by_hat_ * (bx_ - 2.0 * a_hat_), bx_ * (bx_ - a_hat_)) * kDeg,
-           "tanγ = b̂y·(bx − 2â)/(bx·(bx − â)) (2020:45)"}};
+  return {
+      {"alpha_a_rad", a_ * kT / (4.0 * bx_), "α_a = aT/(4bx), where x reaches a (2020:44)"},
+      {"a_hat", a_hat_, "corrected â (2020:44)"},
+      {"by_hat", by_hat_, "corrected b̂y (2020:44)"},
+      {"beta_deg", std::atan2(by_hat_, bx_ - a_hat_) * kDegPerRad, "tanβ = b̂y/(bx − â) (2020:45)"},
+      {"gamma_deg", std::atan2(by_hat_ * (bx_ - 2.0 * a_hat_), bx_ * (bx_ - a_hat_)) * kDegPerRad,
+       "tanγ = b̂y·(bx − 2â)/(bx·(bx − â)) (2020:45)"}};
 }
 
 }  // namespace spmscan

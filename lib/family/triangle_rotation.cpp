@@ -6,13 +6,13 @@
 
 #include "family/triangle_corners.hpp"
 #include "model/param_check.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 
 namespace {
 
 constexpr double kT = kPulsePeriod;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace
 
@@ -21,7 +21,7 @@ TriangleRotationFamily::TriangleRotationFamily(const FamilySpec& spec)
       a_(spec.get("a")),
       bx_(spec.get("bx")),
       by_(spec.get("by")),
-      tan_gamma_(std::tan(spec.get("gamma_deg") * kDeg)) {
+      tan_gamma_(std::tan(spec.get("gamma_deg") * kRadPerDeg)) {
   const double ratio = by_ / (by_ - (bx_ - a_) * tan_gamma_);  // tanβ/(tanβ − tanγ)
   cx_ = 2.0 * a_ * ratio - bx_;
   cy_ = ((a_ + bx_) * tan_gamma_ - by_) * ratio;
@@ -33,10 +33,11 @@ Result<std::shared_ptr<const FamilyCurve>> TriangleRotationFamily::make(const Fa
   if (!(a <= bx)) {
     return check::bad("a", a, "a ≤ bx = " + check::num(bx), "tanβ = by/(bx − a) must be > 0");
   }
-  if (!(by > bx * std::tan(g * kDeg))) {
-    return check::bad("gamma_deg", g,
-                      "gamma_deg < atan(by/bx) = " + check::num(std::atan(by / bx) / kDeg) + "°",
-                      "the sides of slope γ must pass below the saturation point");
+  if (!(by > bx * std::tan(g * kRadPerDeg))) {
+    return check::bad(
+        "gamma_deg", g,
+        "gamma_deg < atan(by/bx) = " + check::num(std::atan(by / bx) / kRadPerDeg) + "°",
+        "the sides of slope γ must pass below the saturation point");
   }
   return std::shared_ptr<const FamilyCurve>(new TriangleRotationFamily(spec));
 }
@@ -65,7 +66,8 @@ std::optional<FamilyArea> TriangleRotationFamily::area_closed() const {
 }
 
 std::vector<DerivedValue> TriangleRotationFamily::derived() const {
-  return {{"beta_deg", std::atan2(by_, bx_ - a_) / kDeg, "β from tanβ = by/(bx − a) (2020:42)"}};
+  return {
+      {"beta_deg", std::atan2(by_, bx_ - a_) / kRadPerDeg, "β from tanβ = by/(bx − a) (2020:42)"}};
 }
 
 }  // namespace spmscan

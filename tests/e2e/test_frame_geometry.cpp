@@ -5,13 +5,12 @@
 
 #include "daemon_fixture.hpp"
 #include "frame_geometry.hpp"
+#include "model/units.hpp"
 
 namespace spmscan::e2e {
 namespace {
 
 using FrameGeometryTest = DaemonTest;
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Reads the record once the daemon has stopped; the complete frames in it.
 std::vector<FrameSpan> recorded_frames(const fs::path& path, RecordLog* log) {
@@ -45,10 +44,11 @@ TEST_F(FrameGeometryTest, RotationAndCentreOffsetLandWhereAsked) {
   ASSERT_FALSE(frames.empty());
   const Cloud c = image_cloud(log.records, frames.front(), kSampleRateHz);
   std::cout << "centre (" << c.centre_x << ", " << c.centre_y << ") nm, major axis "
-            << c.major_rad / kDeg << "°, spreads " << c.sd_major << " / " << c.sd_minor << " nm\n";
+            << c.major_rad / kRadPerDeg << "°, spreads " << c.sd_major << " / " << c.sd_minor
+            << " nm\n";
   EXPECT_NEAR(c.centre_x, cx, 0.01 * sx);
   EXPECT_NEAR(c.centre_y, cy, 0.01 * sx);
-  EXPECT_NEAR(axis_angle_diff(c.major_rad, angle_deg * kDeg), 0.0, 1.0 * kDeg);
+  EXPECT_NEAR(axis_angle_diff(c.major_rad, angle_deg * kRadPerDeg), 0.0, 1.0 * kRadPerDeg);
   // A uniform line of length L has a spread of L/√12: the cloud has the window's size too.
   EXPECT_NEAR(c.sd_major, sx / std::sqrt(12.0), 0.02 * sx);
   EXPECT_NEAR(c.sd_minor, sy / std::sqrt(12.0), 0.02 * sx);

@@ -9,12 +9,12 @@
 #include "family/family.hpp"
 #include "family/pulse.hpp"
 #include "family/triangle_corners.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kT = 2.0 * std::numbers::pi;
-constexpr double kRad = std::numbers::pi / 180.0;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -27,9 +27,9 @@ std::shared_ptr<const FamilyCurve> make(const std::string& family,
 std::map<std::string, double> random_loop(std::mt19937& rng, bool relay = false) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double bx = 0.3 + u(rng), a = bx * (0.05 + 0.6 * u(rng)), by = 0.2 + u(rng);
-  const double beta_min = std::atan(by / (bx - a)) / kRad;
+  const double beta_min = std::atan(by / (bx - a)) / kRadPerDeg;
   const double beta = relay ? 90.0 : beta_min + (90.0 - beta_min) * (0.02 + 0.9 * u(rng));
-  const double gmax = std::atan(by / bx) / kRad;
+  const double gmax = std::atan(by / bx) / kRadPerDeg;
   const double gamma = -80.0 + (gmax + 80.0) * 0.95 * u(rng);
   return {{"a", a}, {"bx", bx}, {"by", by}, {"beta_deg", beta}, {"gamma_deg", gamma}};
 }
@@ -84,7 +84,7 @@ TEST(BacklashGain, SplitSlopesAndSaturationAsPrinted) {
   auto c = make("backlash_gain",
                 {{"a", a}, {"bx", bx}, {"by", by}, {"beta_deg", beta}, {"gamma_deg", gamma}});
   ASSERT_TRUE(c);
-  const double tb = std::tan(beta * kRad), tg = std::tan(gamma * kRad);
+  const double tb = std::tan(beta * kRadPerDeg), tg = std::tan(gamma * kRadPerDeg);
   // The split point: y = 0 at x = a on the ascending branch, at α = aT/(4bx)·… of (47).
   const double alpha_a = a * kT / (4 * bx);
   EXPECT_NEAR(c->at(alpha_a).x, a, 1e-15);
@@ -159,7 +159,7 @@ TEST(BacklashGain, RelayJumpReportsBothLimits) {
   auto c = make("backlash_gain",
                 {{"a", 0.2}, {"bx", 0.6}, {"by", 0.8}, {"beta_deg", 90}, {"gamma_deg", 20}});
   ASSERT_TRUE(c);
-  const double g = std::tan(20 * kRad), cc = 0.8 - 0.6 * g, alpha_a = 0.2 * kT / (4 * 0.6);
+  const double g = std::tan(20 * kRadPerDeg), cc = 0.8 - 0.6 * g, alpha_a = 0.2 * kT / (4 * 0.6);
   const std::vector<AlphaPoint> k = c->corners();
   ASSERT_EQ(k.size(), 6u);  // L, rise start, rise end, U, and the images of the rise ends
   EXPECT_DOUBLE_EQ(k[1].alpha, alpha_a);

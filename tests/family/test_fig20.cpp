@@ -8,12 +8,12 @@
 
 #include "family/family.hpp"
 #include "family/triangle_corners.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kT = 2.0 * std::numbers::pi;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -124,7 +124,7 @@ TEST(Fig20, RelayGainWithGammaToZeroIsRelay) {
 }
 
 TEST(Fig20, NoWhiskersIsTheUniversalFormWithTanBetaFromTheSplit) {
-  const double beta = std::atan(kBy / (kBx - kA)) * kDeg;  // text after (2020:53)
+  const double beta = std::atan(kBy / (kBx - kA)) * kDegPerRad;  // text after (2020:53)
   const std::map<std::string, double> gamma{{"backlash_gain_no_whiskers", 20},
                                             {"backlash_attenuation_no_whiskers", -20},
                                             {"backlash_no_whiskers", 0}};
@@ -161,7 +161,7 @@ TEST(Fig20, NoWhiskersIsTheUniversalFormWithTanBetaFromTheSplit) {
     ASSERT_EQ(k.size(), 4u) << name;
     for (const AlphaPoint& p : k)
       EXPECT_DOUBLE_EQ(std::abs(p.x), kA) << name;  // vertical sides at x = ±a = ±bx
-    const double cc = kBy - kA * std::tan(g / kDeg);
+    const double cc = kBy - kA * std::tan(g / kDegPerRad);
     EXPECT_NEAR(polygon_area(k), 4 * kA * cc, 1e-14) << name;
     EXPECT_NEAR(c->area_closed()->value, 4 * kA * cc, 1e-14) << name;
   }
@@ -188,7 +188,7 @@ TEST(Fig20, AttenuationIsTheUniversalFormWithNegativeGamma) {
     EXPECT_LT(max_diff(*c, *u), 1e-15) << att;
     // Attenuation: the whiskers fall short of the line through the saturation points.
     const CurvePoint<Jet> j = c->jet_at(kT / 4 - 0.01);
-    EXPECT_NEAR(j.y.d / j.x.d, std::tan(-30 / kDeg), 1e-12) << att;
+    EXPECT_NEAR(j.y.d / j.x.d, std::tan(-30 / kDegPerRad), 1e-12) << att;
   }
 }
 
@@ -197,7 +197,8 @@ TEST(Fig20, TriangleBacklashGainEq46IsTheUniversalFormAtDQuarterT) {
     auto t =
         make("triangle_backlash_gain", {{"a", kA}, {"bx", kBx}, {"by", kBy}, {"beta_deg", beta}});
     ASSERT_TRUE(t);
-    const double g = std::atan(2 * kBy / kBx - std::tan(beta / kDeg)) * kDeg;  // after (46)
+    const double g =
+        std::atan(2 * kBy / kBx - std::tan(beta / kDegPerRad)) * kDegPerRad;  // after (46)
     auto u = make("backlash_gain",
                   {{"a", kA}, {"bx", kBx}, {"by", kBy}, {"beta_deg", beta}, {"gamma_deg", g}});
     ASSERT_TRUE(u);

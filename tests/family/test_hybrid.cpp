@@ -8,12 +8,12 @@
 #include "family/family.hpp"
 #include "family/pulse.hpp"
 #include "model/properties.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double T = kPulsePeriod;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -60,7 +60,7 @@ TEST(Hybrid, SlopeAtTheSplitPointIsBetaNinetyMinusTheta) {
   const CurvePoint<Jet> p = c->jet_at(0.0);
   EXPECT_NEAR(p.x.v, a, 1e-15);
   EXPECT_EQ(p.y.v, 0.0);
-  EXPECT_NEAR(std::atan2(p.y.d, p.x.d) / kDeg, 90.0 - th, 1e-10);
+  EXPECT_NEAR(std::atan2(p.y.d, p.x.d) / kRadPerDeg, 90.0 - th, 1e-10);
   EXPECT_NEAR(c->derived()[0].value, 70.0, 1e-12);
   const SaturationPoints s = c->saturation();
   EXPECT_DOUBLE_EQ(s.upper.alpha, T / 8);
@@ -121,7 +121,7 @@ TEST(HybridGeneral, AttenuationMovesTheSaturationToTheEndOfTheTop) {
   auto c = make("hybrid_general", {{"a", a}, {"gamma_deg", g}, {"theta_deg", 10}});
   const SaturationPoints s = c->saturation(), found = saturation_by_search(*c);
   EXPECT_DOUBLE_EQ(s.upper.alpha, 3 * T / 8);
-  EXPECT_NEAR(s.upper.y, 0.8 - 2 * a * std::tan(g * kDeg), 1e-15);
+  EXPECT_NEAR(s.upper.y, 0.8 - 2 * a * std::tan(g * kRadPerDeg), 1e-15);
   EXPECT_NEAR(found.upper.y, s.upper.y, 1e-12);
   EXPECT_NEAR(found.lower.y, s.lower.y, 1e-12);
 }

@@ -9,13 +9,13 @@
 #include "family/shifted.hpp"
 #include "family/shifted_solved_loop.hpp"
 #include "family/sum.hpp"
+#include "model/units.hpp"
 #include "test_double_trace.hpp"
 
 namespace spmscan {
 namespace {
 
 using trace::build;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::map<std::string, double> derived(const FamilyCurve& c) {
   std::map<std::string, double> d;
@@ -40,16 +40,16 @@ TEST(Shifted, SolvedLoopsMeetTheGeometryOf58To60) {
   for (int i = 0; i < 24; ++i) {
     const ShiftedGeometry g{0.1 + 0.3 * u(rng),
                             0.15 + 0.2 * u(rng),
-                            (72 + 12 * u(rng)) * kDeg,
-                            (-10 + 30 * u(rng)) * kDeg,
+                            (72 + 12 * u(rng)) * kRadPerDeg,
+                            (-10 + 30 * u(rng)) * kRadPerDeg,
                             1.0,
                             1.0,
                             0.05 + 0.25 * u(rng)};
     const FamilySpec spec{"shifted",
                           {{"w", g.w},
                            {"h", g.h},
-                           {"beta_deg", g.beta / kDeg},
-                           {"gamma_deg", g.gamma / kDeg},
+                           {"beta_deg", g.beta / kRadPerDeg},
+                           {"gamma_deg", g.gamma / kRadPerDeg},
                            {"bx", g.bx},
                            {"by", g.by},
                            {"a_h", g.a_h}},
@@ -58,7 +58,7 @@ TEST(Shifted, SolvedLoopsMeetTheGeometryOf58To60) {
     if (!c) continue;
     ++built;
     auto d = derived(*c.value());
-    const ShiftedSolution s{d["a"], d["a1"], d["a2"], d["b1y"], d["beta1_deg"] * kDeg};
+    const ShiftedSolution s{d["a"], d["a1"], d["a2"], d["b1y"], d["beta1_deg"] * kRadPerDeg};
     // (2020:60) itself, through the solver's own residuals.
     const auto r = shifted_residuals(g, s);
     ASSERT_TRUE(r);
@@ -108,7 +108,7 @@ TEST(ThreeLevel, Eq61SharesTheSidesAndLeavesAFlatMiddleLevel) {
       const auto c = build(three_level(h, gamma));
       ASSERT_TRUE(c);
       auto d = derived(*c);
-      const double tb = std::tan(80 * kDeg), tg = std::tan(gamma * kDeg);
+      const double tb = std::tan(80 * kRadPerDeg), tg = std::tan(gamma * kRadPerDeg);
       EXPECT_NEAR(d["w"], 2 * -0.1 * tb / (tg - tb), 1e-12);
       EXPECT_NEAR(d["a"], -0.1, 1e-12);  // (2020:58) gives back the split
       const auto up = ascending(*c);

@@ -8,12 +8,12 @@
 #include "family/family.hpp"
 #include "family/threshold.hpp"
 #include "family/triangle_corners.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kT = 2.0 * std::numbers::pi;
-constexpr double kRad = std::numbers::pi / 180.0;
 
 std::map<std::string, double> loop(double a, double beta, double gamma) {
   return {{"a", a}, {"bx", 0.6}, {"by", 0.8}, {"beta_deg", beta}, {"gamma_deg", gamma}};
@@ -56,15 +56,15 @@ TEST(Threshold, ReproducesEq47WhileTheStepLiesInPositiveX) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int checked = 0;
   for (int i = 0; i < 60; ++i) {
-    const double a = 0.05 + 0.4 * u(rng), beta_min = std::atan(0.8 / (0.6 - a)) / kRad;
+    const double a = 0.05 + 0.4 * u(rng), beta_min = std::atan(0.8 / (0.6 - a)) / kRadPerDeg;
     const double beta = i % 7 == 0 ? 90.0 : beta_min + (90 - beta_min) * 0.95 * u(rng);
-    const double gamma = -60 + (std::atan(0.8 / 0.6) / kRad + 60) * 0.95 * u(rng);
+    const double gamma = -60 + (std::atan(0.8 / 0.6) / kRadPerDeg + 60) * 0.95 * u(rng);
     auto t = make("threshold", loop(a, beta, gamma));
     auto g = make("backlash_gain", loop(a, beta, gamma));
     ASSERT_TRUE(t && g);
     expect_polygon_is_loop(*t);
     const auto& th = static_cast<const ThresholdFamily&>(*t);
-    const double tb = std::tan(beta * kRad), tg = std::tan(gamma * kRad);
+    const double tb = std::tan(beta * kRadPerDeg), tg = std::tan(gamma * kRadPerDeg);
     EXPECT_EQ(th.reproduces_47(), beta == 90.0 || a * tb >= 0.8 - 0.6 * tg);
     if (!th.reproduces_47()) continue;
     ++checked;

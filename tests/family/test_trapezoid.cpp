@@ -8,12 +8,12 @@
 #include "family/family.hpp"
 #include "family/pulse.hpp"
 #include "model/properties.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double T = kPulsePeriod;
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -201,10 +201,10 @@ TEST(TrapezoidRotation, KeepsSplitSaturationAndSlopesAndMatchesArea87) {
     EXPECT_NEAR(xi.value[1], a, 1e-9);
     // Top slope γ, side slope β.
     const CurvePoint<Jet> top = c->jet_at(T / 4), side = c->jet_at(0.01);
-    EXPECT_NEAR(top.y.d / top.x.d, std::tan(g * kDeg), 1e-12);
+    EXPECT_NEAR(top.y.d / top.x.d, std::tan(g * kRadPerDeg), 1e-12);
     EXPECT_NEAR(side.y.d / side.x.d, by / (bx - a), 1e-12);
     EXPECT_NEAR(c->area_closed()->value, shoelace(k), 1e-14) << g;
-    EXPECT_NEAR(c->derived()[0].value, std::atan(by / (bx - a)) / kDeg, 1e-12);
+    EXPECT_NEAR(c->derived()[0].value, std::atan(by / (bx - a)) / kRadPerDeg, 1e-12);
   }
 }
 
@@ -231,7 +231,7 @@ TEST(TrapezoidGain, TiltsTheTopByGammaAndIsExactlyAPolygon) {
     for (std::size_t i = 0; i < 4; ++i)
       EXPECT_NEAR(k[i].alpha, first + static_cast<double>(i) * T / 4, 1e-14);
     const CurvePoint<double> t1 = c->at(T / 8), t3 = c->at(3 * T / 8);
-    EXPECT_NEAR((t3.y - t1.y) / (t3.x - t1.x), std::tan(g * kDeg), 1e-12);
+    EXPECT_NEAR((t3.y - t1.y) / (t3.x - t1.x), std::tan(g * kRadPerDeg), 1e-12);
     EXPECT_NEAR(c->at(T / 8).x, 0.6, 1e-15);
     EXPECT_NEAR(c->at(T / 8).y, 0.8, 1e-15);
     EXPECT_EQ(c->area_closed().has_value(), g == 0.0);
@@ -259,10 +259,10 @@ TEST(BacklashBacklashGain, BendsAtTheSplitPointFig16) {
   EXPECT_NEAR(k[2].y, 0.0, 1e-15);
   // Below the split the slope is by − 2a·tanγ steeper-or-flatter than above: two backlashes.
   const CurvePoint<Jet> below = c->jet_at(-0.1), above = c->jet_at(0.1);
-  EXPECT_NEAR(below.y.d / below.x.d, (by - 2 * a * std::tan(g * kDeg)) / (bx - a), 1e-12);
+  EXPECT_NEAR(below.y.d / below.x.d, (by - 2 * a * std::tan(g * kRadPerDeg)) / (bx - a), 1e-12);
   EXPECT_NEAR(above.y.d / above.x.d, by / (bx - a), 1e-12);
   const CurvePoint<Jet> top = c->jet_at(T / 4);
-  EXPECT_NEAR(top.y.d / top.x.d, std::tan(g * kDeg), 1e-12);
+  EXPECT_NEAR(top.y.d / top.x.d, std::tan(g * kRadPerDeg), 1e-12);
   EXPECT_NEAR(shoelace(k), dense_area(*c), 1e-8);
   // At the split point α = T/2 of the descending branch the Jet's slope is the right-hand one.
   const double h = 1e-7;

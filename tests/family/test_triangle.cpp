@@ -9,12 +9,12 @@
 #include "family/pulse.hpp"
 #include "family/triangle.hpp"
 #include "family/triangle_corners.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kT = 2.0 * std::numbers::pi;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -90,8 +90,8 @@ TEST(Triangle, BetaGammaOfEq41AndTheArea) {
   for (double d1 : {-0.5, 0.0, 0.4, 0.8, 1.2, 1.5}) {
     auto c = make("triangle", {{"a", a}, {"bx", bx}, {"by", by}, {"dalpha1_rad", d1}});
     ASSERT_TRUE(c);
-    const double tb = std::tan(derived(*c, "beta_deg") / kDeg);
-    const double tg = std::tan(derived(*c, "gamma_deg") / kDeg);
+    const double tb = std::tan(derived(*c, "beta_deg") / kDegPerRad);
+    const double tg = std::tan(derived(*c, "gamma_deg") / kDegPerRad);
     // The last forms of (2020:41).
     const double s1 = tri_s(d1), c1 = tri_c(d1);
     EXPECT_NEAR(tb, by * c1 / (a * (s1 - 1) + bx * c1), 1e-12) << d1;
@@ -124,7 +124,7 @@ TEST(Triangle, BxEqualsAIsRelayWithGainWithoutWhiskers) {
   const double a = 0.3, by = 0.8;
   auto c = make("triangle", {{"a", a}, {"bx", a}, {"by", by}});
   auto r = make("relay_gain_no_whiskers",
-                {{"a", a}, {"by", by}, {"gamma_deg", std::atan(by / (2 * a)) * kDeg}});
+                {{"a", a}, {"by", by}, {"gamma_deg", std::atan(by / (2 * a)) * kDegPerRad}});
   ASSERT_TRUE(c && r);
   expect_same_polygon(*c, *r);
 }
@@ -148,7 +148,7 @@ TEST(TriangleRotation, Eq42IsBacklashGainWithoutWhiskers) {
     ASSERT_TRUE(c && u);
     expect_same_polygon(*c, *u);
     EXPECT_NEAR(c->area_closed()->value, polygon_area(c->corners()), 1e-13) << g;
-    EXPECT_NEAR(derived(*c, "beta_deg"), std::atan(0.8 / 0.4) * kDeg, 1e-12);
+    EXPECT_NEAR(derived(*c, "beta_deg"), std::atan(0.8 / 0.4) * kDegPerRad, 1e-12);
   }
   // a = bx: β = 90°, the relay with gain without whiskers (Fig. 20ж).
   auto c = make("triangle_rotation", {{"a", 0.6}, {"bx", 0.6}, {"by", 0.8}, {"gamma_deg", 20}});

@@ -8,12 +8,12 @@
 #include "family/family.hpp"
 #include "family/pulse.hpp"
 #include "family/triangle_corners.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kT = 2.0 * std::numbers::pi;
-constexpr double kDeg = 180.0 / std::numbers::pi;
 
 std::shared_ptr<const FamilyCurve> make(const std::string& family,
                                         std::map<std::string, double> values) {
@@ -91,9 +91,9 @@ TEST(TriangleInverse, Eq44KeepsSplitAndSaturationAndEq45GivesTheSlopes) {
       // (2020:45), last forms, against the first forms held in derived().
       const double aa = derived(*c, "alpha_a_rad");
       const double den = 0.6 * (tri_c(aa + d1) + tri_s(aa) * tri_s(d1));
-      EXPECT_NEAR(std::tan(derived(*c, "beta_deg") / kDeg),
+      EXPECT_NEAR(std::tan(derived(*c, "beta_deg") / kDegPerRad),
                   0.8 * (tri_c(aa + d1) + tri_s(aa)) / den, 1e-12);
-      EXPECT_NEAR(std::tan(derived(*c, "gamma_deg") / kDeg),
+      EXPECT_NEAR(std::tan(derived(*c, "gamma_deg") / kDegPerRad),
                   0.8 * (tri_c(aa + d1) - tri_s(aa)) / den, 1e-12);
     }
     const SaturationPoints s = c->saturation();
@@ -114,7 +114,7 @@ TEST(TriangleInverse, TextAfterEq45GainsAreConsistent) {
   EXPECT_NEAR(derived(*c0, "gamma_deg"), 0.0, 1e-9);
   auto unit = inverse(a, bx, 1.0, -1.0);
   ASSERT_TRUE(unit);
-  const double by = std::tan(41 / kDeg) / std::tan(derived(*unit, "gamma_deg") / kDeg);
+  const double by = std::tan(41 / kDegPerRad) / std::tan(derived(*unit, "gamma_deg") / kDegPerRad);
   auto c1 = inverse(a, bx, by, -1.0), c2 = inverse(a, bx, by, -0.73);
   ASSERT_TRUE(c1 && c2);
   EXPECT_NEAR(derived(*c1, "gamma_deg"), 41.0, 1e-9);

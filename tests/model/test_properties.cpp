@@ -10,12 +10,12 @@
 #include "model/binomial.hpp"
 #include "model/loop.hpp"
 #include "model/properties.hpp"
+#include "model/units.hpp"
 
 namespace spmscan {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 using testing_model::make;
 
@@ -158,7 +158,7 @@ TEST(PropertiesRemanence, Fig4aLeafScanner) {
   const double hy = hysteresis_percent(remanence(l), p.by);
   EXPECT_NEAR(hy, 11.0, 0.5);
   EXPECT_NEAR(hy, 10.6812, 1e-4);  // measured: c = 102.006 nm
-  EXPECT_NEAR(leaf_beta(p) / kDeg, 72.6, 0.05);
+  EXPECT_NEAR(leaf_beta(p) / kRadPerDeg, 72.6, 0.05);
   EXPECT_NEAR(coercivity(l), 32.6, 1e-12);
   EXPECT_FALSE(remanence_closed(p).has_value());
 }
@@ -481,8 +481,8 @@ TEST(Harmonic, PhaseCheckValue) {
   const LoopParams p{.a = 0.2, .bx = 0.6, .by = 0.8, .m = 3, .n = 3};
   const auto h = harmonic_linearization_closed(p);
   ASSERT_TRUE(h.has_value());
-  EXPECT_NEAR(h->phase_rad / kDeg, -18.4, 0.05);
-  EXPECT_NEAR(harmonic_linearization(make(p)).phase_rad / kDeg, -18.4, 0.05);
+  EXPECT_NEAR(h->phase_rad / kRadPerDeg, -18.4, 0.05);
+  EXPECT_NEAR(harmonic_linearization(make(p)).phase_rad / kRadPerDeg, -18.4, 0.05);
   EXPECT_NEAR(h->phase_rad, -std::atan(1.0 / 3.0), 1e-15);
 }
 

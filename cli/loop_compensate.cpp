@@ -1,5 +1,4 @@
 // loop_compensate.cpp: `spmscan loop compensate` — drive voltages for a trajectory through the HCE.
-#include <charconv>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -8,6 +7,7 @@
 #include "hce/axis.hpp"
 #include "hce/creep.hpp"
 #include "model/loop.hpp"
+#include "model/param_check.hpp"
 #include "table.hpp"
 
 namespace spmscan::cli {
@@ -25,13 +25,6 @@ struct CompensateOptions {
   CLI::Option* rate_opt = nullptr;
   std::string out = "-";
 };
-
-// Shortest text that reads back to the same double.
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return {buf, r.ptr};
-}
 
 const char* status_name(HceStatus s) {
   switch (s) {
@@ -57,7 +50,7 @@ double rate_of(const Table& t, int col, const std::vector<double>& times) {
     const double dt = times[i] - times[i - 1];
     if (!(mean > 0.0) || std::abs(dt - mean) > kEvenSpacing * mean) {
       throw UsageError(t.where(i) + ", column " + std::to_string(col) + ": time step " +
-                       number(dt) + " s differs from the mean step " + number(mean) +
+                       check::num(dt) + " s differs from the mean step " + check::num(mean) +
                        " s by more than 1 %: creep feed-forward needs evenly spaced samples "
                        "(or give --sample-rate-hz)");
     }
@@ -135,8 +128,8 @@ std::string compensate(HceAxis axis, const CompensateOptions& o) {
     const double h = creep ? creep->compensate(y[i]) : y[i];
     HceStatus st = HceStatus::kOk;
     const double x = axis.drive(h, &st);
-    if (o.t_col != 0) s += number(times[i]) + ",";
-    s += number(y[i]) + "," + number(x) + "," + status_name(st) + "\n";
+    if (o.t_col != 0) s += check::num(times[i]) + ",";
+    s += check::num(y[i]) + "," + check::num(x) + "," + status_name(st) + "\n";
   }
   return s;
 }

@@ -1,5 +1,4 @@
 // loop_fit.cpp: `spmscan loop fit` — a loop identified from measured columns by least squares.
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +9,8 @@
 #include "fit/family_fit.hpp"
 #include "fit/fit.hpp"
 #include "model/loop.hpp"
+#include "model/param_check.hpp"
+#include "number_text.hpp"
 #include "plot.hpp"
 #include "table.hpp"
 
@@ -45,21 +46,6 @@ struct Data {
   std::vector<std::size_t> rows;
   std::vector<double> x, y;
 };
-
-// v to `digits` significant digits, with a true minus sign.
-std::string num(double v, int digits = 4) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  std::string s = buf;
-  return s[0] == '-' ? "−" + s.substr(1) : s;
-}
-
-// Shortest text that reads back to the same double.
-std::string json_num(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return {buf, r.ptr};
-}
 
 // x: --x-col, else the column headed "x", else the last column of numbers (other than --y-col);
 // y: --y-col, else the column headed "y", else the nearest column of numbers left of x.
@@ -99,8 +85,8 @@ void choose_rows(Data& d, const FitCliOptions& o) {
   }
   t.check_column(o.t_col, "--t-col");
   if (!(o.t_from < o.t_to)) {
-    throw UsageError("invalid option --t-to = " + json_num(o.t_to) +
-                     ": allowed a time after --t-from = " + json_num(o.t_from));
+    throw UsageError("invalid option --t-to = " + check::num(o.t_to) +
+                     ": allowed a time after --t-from = " + check::num(o.t_from));
   }
   const std::vector<double>& tc = t.columns[static_cast<std::size_t>(o.t_col - 1)];
   double lo = kInf, hi = -kInf;
@@ -113,15 +99,15 @@ void choose_rows(Data& d, const FitCliOptions& o) {
     if (tc[r] >= o.t_from && tc[r] <= o.t_to) d.rows.push_back(r);
   }
   if (d.rows.empty()) {
-    throw UsageError("--t-from " + json_num(o.t_from) + " --t-to " + json_num(o.t_to) +
+    throw UsageError("--t-from " + check::num(o.t_from) + " --t-to " + check::num(o.t_to) +
                      " selects no row of " + t.source + ": t (column " + std::to_string(o.t_col) +
-                     ") spans " + json_num(lo) + " … " + json_num(hi));
+                     ") spans " + check::num(lo) + " … " + check::num(hi));
   }
 }
 
 Data read_data(const FitCliOptions& o) {
   if (!std::isfinite(o.y_scale) || o.y_scale == 0.0) {
-    throw UsageError("invalid option --y-scale = " + json_num(o.y_scale) +
+    throw UsageError("invalid option --y-scale = " + check::num(o.y_scale) +
                      ": allowed a finite number other than 0");
   }
   Data d;
@@ -246,7 +232,7 @@ std::string column_label(const Data& d, const char* axis, int col, double scale)
                           !t.header[static_cast<std::size_t>(col - 1)].empty()
                       ? t.header[static_cast<std::size_t>(col - 1)]
                       : std::string(axis) + " (column " + std::to_string(col) + ")";
-  if (scale != 1.0) s += " × " + num(scale);
+  if (scale != 1.0) s += " × " + display_num(scale);
   return s;
 }
 
@@ -267,8 +253,8 @@ void write_plot(const FitResult& r, const Data& d, const FitCliOptions& o) {
   const Loop loop = Loop::make(r.params).value();  // fit_loop returns validated parameters
   PlotCurve pc = plain_curve(loop);
   const ApproximationErrors& e = r.errors;
-  pc.legend.push_back("fit: ⟨δ⟩ = " + num(e.mean_rel_percent, 3) +
-                      " %, δ = " + num(e.max_rel_percent, 3) + " %, σ = " + num(e.rms, 3));
+  pc.legend.push_back("fit: ⟨δ⟩ = " + display_num(e.mean_rel_percent, 3) + " %, δ = " +
+                      display_num(e.max_rel_percent, 3) + " %, σ = " + display_num(e.rms, 3));
   const std::string name = std::filesystem::path(d.table.source).filename().string();
   if (s.title.empty()) {
     std::string type = loop_type_name(loop_type(r.n));
@@ -279,11 +265,11 @@ void write_plot(const FitResult& r, const Data& d, const FitCliOptions& o) {
     std::string window;
     if (o.t_col != 0) {
       const auto& tc = d.table.columns[static_cast<std::size_t>(o.t_col - 1)];
-      window = ", t " + num(tc[d.rows.front()]) + " … " + num(tc[d.rows.back()]);
+      window = ", t " + display_num(tc[d.rows.front()]) + " … " + display_num(tc[d.rows.back()]);
     }
     s.subtitle = name + window + ": " + std::to_string(d.rows.size()) + " points; " +
                  (o.model == "1995" ? "1995 model (1995:1, 5)" : "improved model (2020:13, 29)") +
-                 ", ⟨δ⟩ = " + num(e.mean_rel_percent, 3) + " % (2020:90)";
+                 ", ⟨δ⟩ = " + display_num(e.mean_rel_percent, 3) + " % (2020:90)";
   }
   if (s.x_label.empty()) s.x_label = column_label(d, "x", d.x_col, 1.0);
   if (s.y_label.empty()) s.y_label = column_label(d, "y", d.y_col, o.y_scale);
@@ -291,14 +277,8 @@ void write_plot(const FitResult& r, const Data& d, const FitCliOptions& o) {
   write_output(o.plot, render_plot({pc}, s, {points}));
 }
 
-}  // namespace
-
-void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
-  auto o = std::make_shared<FitCliOptions>();
-  PlotStyle& s = o->style;
-  // No fallthrough: fit finds the loop parameters, it takes none of `spmscan loop`'s.
-  CLI::App* sub = loop.add_subcommand(
-      "fit", "identify a loop from measured points (least squares), as one JSON object");
+// The subcommand's help footer: the input format, the output keys, examples.
+void set_fit_footer(CLI::App* sub) {
   sub->footer(
       "Input: columns of numbers, comma-, semicolon- or whitespace-separated (the separator of\n"
       "the first line read); empty cells are allowed where no column used needs them (e.g. an\n"
@@ -323,6 +303,11 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
       "  spmscan loop sample --n 1 | spmscan loop fit - --model 1995 -o leaf-fit.json\n"
       "  spmscan loop fit data.csv --plot fit.png --params-out loop.json -o fit.json\n"
       "  spmscan loop compensate --params loop.json trajectory.txt > drive.csv");
+}
+
+// The data: file, columns, time window, y scale.
+void add_data_options(CLI::App* sub, FitCliOptions& opts) {
+  FitCliOptions* o = &opts;
   sub->add_option("file", o->file,
                   "measured points: a text file of columns (see below), - for stdin")
       ->required()
@@ -350,6 +335,11 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
                   wrapped("multiply y by this before fitting, e.g. 1000 for µm to nm; −1 turns "
                           "a clockwise loop round [default 1]"))
       ->type_name("K");
+}
+
+// The model: smooth loop (model, powers, shift, skew) or a family.
+void add_model_options(CLI::App* sub, FitCliOptions& opts) {
+  FitCliOptions* o = &opts;
   sub->add_option("--model", o->model,
                   wrapped("1995: a, bx, by, m, n and the shift x0, y0 (1995:1, 5); improved: "
                           "also the phase shifts Δα1, Δα2 and the skew θ (2020:13, 29)"))
@@ -371,6 +361,12 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
       ->type_name("NAME");
   sub->add_flag("--no-shift", o->no_shift, "keep x0 = y0 = 0 instead of fitting the shift");
   sub->add_flag("--no-skew", o->no_skew, "improved model: keep the skew θ at 0");
+}
+
+// The outputs: the JSON, the params file and the plot with its style.
+void add_output_options(CLI::App* sub, FitCliOptions& opts) {
+  FitCliOptions* o = &opts;
+  PlotStyle& s = o->style;
   sub->add_option("--out,-o", o->out, "output file for the JSON, '-' for stdout [default -]")
       ->type_name("FILE");
   sub->add_flag("--compact", o->compact, "print the JSON on one line instead of indented");
@@ -400,54 +396,82 @@ void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
   sub->add_option("--scale", s.png_scale, "--plot PNG pixels per point")
       ->check(CLI::Range(0.25, 8.0))
       ->capture_default_str();
+}
+
+// `spmscan loop`'s parameter options do not apply to fit, which finds the parameters.
+void refuse_loop_params(const CLI::App* parent, const LoopArgs& args) {
+  std::string given = args.given_flags();
+  if (parent->get_option("--params")->count() > 0) {
+    given = "--params" + (given.empty() ? "" : ", " + given);
+  }
+  if (!given.empty()) {
+    throw UsageError("loop parameter options (" + given +
+                     ") do not apply to spmscan loop fit, which finds the parameters; give "
+                     "fit's own --m and --n after `fit`");
+  }
+}
+
+// fit_family on the data: the JSON, the spec and the plot.
+void run_family_fit(const FitCliOptions* o, const Data& d) {
+  FamilyFitOptions fo;
+  fo.family = o->family;
+  const Result<FamilyFitResult> r = fit_family(d.x, d.y, fo);
+  if (!r) {
+    const ParamError& e = r.error();
+    throw UsageError(e.field == "family"
+                         ? "invalid option --family = " + e.value + ": allowed " + e.allowed
+                         : fit_error(e, d));
+  }
+  write_output(o->out, family_result_json(r.value(), d, *o).dump(o->compact ? -1 : 2) + "\n");
+  if (!o->params_out.empty()) write_output(o->params_out, to_json(r->spec).dump(2) + "\n");
+  if (!o->plot.empty()) {
+    PlotStyle s = o->style;
+    s.format = plot_format(o->plot);
+    const auto c = make_family(r->spec).value();  // fit_family returns a valid spec
+    if (s.title.empty()) s.title = o->family + " loop fitted to " + d.table.source;
+    if (s.x_label.empty()) s.x_label = column_label(d, "x", d.x_col, 1.0);
+    if (s.y_label.empty()) s.y_label = column_label(d, "y", d.y_col, o->y_scale);
+    PlotPoints points{d.x, d.y, "measured, " + std::to_string(d.rows.size()) + " points"};
+    write_output(o->plot, render_plot({family_curve(*c)}, s, {points}));
+  }
+}
+
+// fit_loop on the data: the JSON, the params and the plot.
+void run_loop_fit(const FitCliOptions* o, const Data& d) {
+  FitOptions fo;
+  fo.model = o->model == "1995" ? FitModel::k1995 : FitModel::kImproved;
+  fo.m = o->m;
+  fo.n = o->n;
+  fo.fit_shift = !o->no_shift;
+  fo.fit_skew = !o->no_skew;
+  const Result<FitResult> r = fit_loop(d.x, d.y, fo);
+  if (!r) throw UsageError(fit_error(r.error(), d));
+  write_output(o->out, result_json(r.value(), d, *o).dump(o->compact ? -1 : 2) + "\n");
+  if (!o->params_out.empty()) write_output(o->params_out, to_json(r->params).dump(2) + "\n");
+  if (!o->plot.empty()) write_plot(r.value(), d, *o);
+}
+
+}  // namespace
+
+void add_loop_fit(CLI::App& loop, const LoopArgs& args) {
+  auto o = std::make_shared<FitCliOptions>();
+  // No fallthrough: fit finds the loop parameters, it takes none of `spmscan loop`'s.
+  CLI::App* sub = loop.add_subcommand(
+      "fit", "identify a loop from measured points (least squares), as one JSON object");
+  set_fit_footer(sub);
+  add_data_options(sub, *o);
+  add_model_options(sub, *o);
+  add_output_options(sub, *o);
   CLI::App* parent = &loop;
   sub->callback([o, &args, parent] {
-    std::string given = args.given_flags();
-    if (parent->get_option("--params")->count() > 0) {
-      given = "--params" + (given.empty() ? "" : ", " + given);
-    }
-    if (!given.empty()) {
-      throw UsageError("loop parameter options (" + given +
-                       ") do not apply to spmscan loop fit, which finds the parameters; give "
-                       "fit's own --m and --n after `fit`");
-    }
+    refuse_loop_params(parent, args);
     if (!o->plot.empty()) plot_format(o->plot);  // before the work, not after the JSON is out
     const Data d = read_data(*o);
     if (!o->family.empty()) {
-      FamilyFitOptions fo;
-      fo.family = o->family;
-      const Result<FamilyFitResult> r = fit_family(d.x, d.y, fo);
-      if (!r) {
-        const ParamError& e = r.error();
-        throw UsageError(e.field == "family"
-                             ? "invalid option --family = " + e.value + ": allowed " + e.allowed
-                             : fit_error(e, d));
-      }
-      write_output(o->out, family_result_json(r.value(), d, *o).dump(o->compact ? -1 : 2) + "\n");
-      if (!o->params_out.empty()) write_output(o->params_out, to_json(r->spec).dump(2) + "\n");
-      if (!o->plot.empty()) {
-        PlotStyle s = o->style;
-        s.format = plot_format(o->plot);
-        const auto c = make_family(r->spec).value();  // fit_family returns a valid spec
-        if (s.title.empty()) s.title = o->family + " loop fitted to " + d.table.source;
-        if (s.x_label.empty()) s.x_label = column_label(d, "x", d.x_col, 1.0);
-        if (s.y_label.empty()) s.y_label = column_label(d, "y", d.y_col, o->y_scale);
-        PlotPoints points{d.x, d.y, "measured, " + std::to_string(d.rows.size()) + " points"};
-        write_output(o->plot, render_plot({family_curve(*c)}, s, {points}));
-      }
-      return;
+      run_family_fit(o.get(), d);
+    } else {
+      run_loop_fit(o.get(), d);
     }
-    FitOptions fo;
-    fo.model = o->model == "1995" ? FitModel::k1995 : FitModel::kImproved;
-    fo.m = o->m;
-    fo.n = o->n;
-    fo.fit_shift = !o->no_shift;
-    fo.fit_skew = !o->no_skew;
-    const Result<FitResult> r = fit_loop(d.x, d.y, fo);
-    if (!r) throw UsageError(fit_error(r.error(), d));
-    write_output(o->out, result_json(r.value(), d, *o).dump(o->compact ? -1 : 2) + "\n");
-    if (!o->params_out.empty()) write_output(o->params_out, to_json(r->params).dump(2) + "\n");
-    if (!o->plot.empty()) write_plot(r.value(), d, *o);
   });
 }
 

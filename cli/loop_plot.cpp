@@ -8,6 +8,7 @@
 #include "family/properties.hpp"
 #include "model/loop.hpp"
 #include "model/properties.hpp"
+#include "number_text.hpp"
 #include "plot.hpp"
 
 namespace spmscan::cli {
@@ -17,14 +18,6 @@ struct PlotOptions {
   PlotStyle style;
   std::string out;
 };
-
-std::string num(double v) {
-  char buf[32];
-  // Four significant digits, but no exponent for the volts and nanometres of a real scanner.
-  std::snprintf(buf, sizeof buf, std::abs(v) >= 1e4 && std::abs(v) < 1e9 ? "%.0f" : "%.4g", v);
-  std::string s = buf;
-  return s[0] == '-' ? "−" + s.substr(1) : s;
-}
 
 // n as superscript digits, for the equations in the subtitle.
 std::string superscript(int n) {
@@ -64,8 +57,9 @@ void remanence_marks(const Curve& c, PlotCurve& pc, bool symbolic) {
   const Intercepts yi = y_intercepts(c);
   for (int i = 0; i < yi.count; ++i) {
     const bool named = symbolic && yi.count == 2;
-    pc.marks.push_back({MarkedPoint::Kind::kRemanence, 0.0, yi.value[i],
-                        named ? (i == 0 ? "(0, −c)" : "(0, c)") : "(0, " + num(yi.value[i]) + ")"});
+    pc.marks.push_back(
+        {MarkedPoint::Kind::kRemanence, 0.0, yi.value[i],
+         named ? (i == 0 ? "(0, −c)" : "(0, c)") : "(0, " + axis_num(yi.value[i]) + ")"});
   }
 }
 
@@ -97,32 +91,35 @@ PlotCurve plain_curve(const Loop& loop) {
   auto& L = pc.legend;
   L.push_back(capitalized(loop_type_name(loop_type(p.n))) + " loop, m = " + std::to_string(p.m) +
               ", n = " + std::to_string(p.n));
-  L.push_back("a = " + num(p.a) + ", bx = " + num(p.bx) + ", by = " + num(p.by));
+  L.push_back("a = " + axis_num(p.a) + ", bx = " + axis_num(p.bx) + ", by = " + axis_num(p.by));
   std::string shifts;  // only the phase shifts that are set
   const double dalpha[] = {p.dalpha1_rad, p.dalpha2_rad, p.dalpha3_rad};
   for (int k = 0; k < 3; ++k) {
     if (dalpha[k] == 0) continue;
     shifts +=
-        (shifts.empty() ? "" : ", ") + ("Δα" + std::to_string(k + 1)) + " = " + num(dalpha[k]);
+        (shifts.empty() ? "" : ", ") + ("Δα" + std::to_string(k + 1)) + " = " + axis_num(dalpha[k]);
   }
   if (!shifts.empty()) L.push_back(shifts + " rad");
-  if (p.rotation_theta_rad != 0) L.push_back("rotation θ = " + num(p.rotation_theta_rad) + " rad");
+  if (p.rotation_theta_rad != 0)
+    L.push_back("rotation θ = " + axis_num(p.rotation_theta_rad) + " rad");
   if (p.skew_theta_rad != 0 || p.skew_kappa_rad != 0) {
-    L.push_back("skew θ = " + num(p.skew_theta_rad) + ", κ = " + num(p.skew_kappa_rad) + " rad");
+    L.push_back("skew θ = " + axis_num(p.skew_theta_rad) + ", κ = " + axis_num(p.skew_kappa_rad) +
+                " rad");
   }
-  if (p.x0 != 0 || p.y0 != 0) L.push_back("shift x0 = " + num(p.x0) + ", y0 = " + num(p.y0));
+  if (p.x0 != 0 || p.y0 != 0)
+    L.push_back("shift x0 = " + axis_num(p.x0) + ", y0 = " + axis_num(p.y0));
   if (p.y_abs) L.push_back("y = |by·sin α| (Bat)");
   if (p.y_power != 1) {
     L.push_back("y = by·sin" + superscript(p.y_power) + "α (" +
                 (p.y_power % 2 == 0 ? "Bat" : "Astro") + ")");
   }
   const double c = remanence(loop);
-  L.push_back(std::isfinite(c)
-                  ? "remanence c = " + num(c) + ", Hy = " + num(hysteresis_percent(c, p.by)) + " %"
-                  : "no remanence: the loop does not cross x = 0");
-  L.push_back("area S = " + num(area_contour(loop)) +
+  L.push_back(std::isfinite(c) ? "remanence c = " + axis_num(c) +
+                                     ", Hy = " + axis_num(hysteresis_percent(c, p.by)) + " %"
+                               : "no remanence: the loop does not cross x = 0");
+  L.push_back("area S = " + axis_num(area_contour(loop)) +
               (loop_type(p.n) == LoopType::kLeaf
-                   ? ", β = " + num(leaf_beta(p) * 180 / std::numbers::pi) + "°"
+                   ? ", β = " + axis_num(leaf_beta(p) * 180 / std::numbers::pi) + "°"
                    : ""));
   return pc;
 }
@@ -134,7 +131,7 @@ PlotCurve composite_curve(const CompositeLoop& c) {
   const Intercepts xi = x_intercepts(c);
   for (int i = 0; i < xi.count; ++i) {
     pc.marks.push_back(
-        {MarkedPoint::Kind::kSplit, xi.value[i], 0.0, "(" + num(xi.value[i]) + ", 0)"});
+        {MarkedPoint::Kind::kSplit, xi.value[i], 0.0, "(" + axis_num(xi.value[i]) + ", 0)"});
   }
   remanence_marks(c, pc, false);
   pc.legend.push_back("Composite loop, " + std::to_string(c.terms().size()) + " terms (2020:27)");
@@ -142,14 +139,16 @@ PlotCurve composite_curve(const CompositeLoop& c) {
     const CompositeTerm& t = c.terms()[i];
     const std::string sub = subscript(static_cast<int>(i) + 1);
     const auto pw = [](int k) { return k == 1 ? std::string() : superscript(k); };
-    pc.legend.push_back(num(t.x_weight) + "·x" + sub + pw(t.x_power) + ", " + num(t.y_weight) +
-                        "·y" + sub + pw(t.y_power) + ": a = " + num(t.loop.a) +
-                        ", m = " + std::to_string(t.loop.m) + ", n = " + std::to_string(t.loop.n));
+    pc.legend.push_back(axis_num(t.x_weight) + "·x" + sub + pw(t.x_power) + ", " +
+                        axis_num(t.y_weight) + "·y" + sub + pw(t.y_power) +
+                        ": a = " + axis_num(t.loop.a) + ", m = " + std::to_string(t.loop.m) +
+                        ", n = " + std::to_string(t.loop.n));
   }
   if (c.terms().size() > 4) pc.legend.push_back("…");
   const double r = remanence(c);
-  pc.legend.push_back((std::isfinite(r) ? "remanence c = " + num(r) : std::string("no remanence")) +
-                      ", area S = " + num(area_contour(c)));
+  pc.legend.push_back(
+      (std::isfinite(r) ? "remanence c = " + axis_num(r) : std::string("no remanence")) +
+      ", area S = " + axis_num(area_contour(c)));
   return pc;
 }
 
@@ -159,7 +158,7 @@ std::vector<std::string> family_values(const FamilyCurve& c) {
   std::string line;
   int on_line = 0;
   for (const FamilyParam& p : c.info().params) {
-    std::string v = num(c.spec().get(p.key));
+    std::string v = axis_num(c.spec().get(p.key));
     if (p.kind == ParamKind::kBoolean) v = c.spec().get(p.key) != 0.0 ? "true" : "false";
     line += (line.empty() ? "" : ", ") + std::string(p.key) + " = " + v;
     if (++on_line == 3) {
@@ -183,12 +182,13 @@ PlotCurve family_curve(const FamilyCurve& c) {
     pc.marks.push_back({K::kCorner, q.x, q.y, ""});
   }
   for (const AlphaPoint& q : p.split_points)
-    pc.marks.push_back({K::kSplit, q.x, 0.0, "(" + num(q.x) + ", 0)"});
+    pc.marks.push_back({K::kSplit, q.x, 0.0, "(" + axis_num(q.x) + ", 0)"});
   for (const AlphaPoint& q : {p.saturation.upper, p.saturation.lower}) {
-    pc.marks.push_back({K::kSaturation, q.x, q.y, "(" + num(q.x) + ", " + num(q.y) + ")"});
+    pc.marks.push_back(
+        {K::kSaturation, q.x, q.y, "(" + axis_num(q.x) + ", " + axis_num(q.y) + ")"});
   }
   for (const AlphaPoint& q : p.remanence_points)
-    pc.marks.push_back({K::kRemanence, 0.0, q.y, "(0, " + num(q.y) + ")"});
+    pc.marks.push_back({K::kRemanence, 0.0, q.y, "(0, " + axis_num(q.y) + ")"});
   auto& L = pc.legend;
   L.push_back(capitalized(c.info().title) + " (" + c.info().equations + ")");
   for (const std::string& line : family_values(c))
@@ -197,10 +197,10 @@ PlotCurve family_curve(const FamilyCurve& c) {
     L.push_back(std::to_string(c.spec().parts.size()) + " parts: " + c.spec().parts.front().family +
                 (c.spec().parts.size() > 1 ? ", …" : ""));
   }
-  L.push_back(std::isfinite(p.remanence) ? "remanence c = " + num(p.remanence) +
-                                               ", Hy = " + num(p.hysteresis_percent) + " %"
+  L.push_back(std::isfinite(p.remanence) ? "remanence c = " + axis_num(p.remanence) +
+                                               ", Hy = " + axis_num(p.hysteresis_percent) + " %"
                                          : "no remanence: the loop does not cross x = 0");
-  L.push_back("area S = " + num(p.area_contour) +
+  L.push_back("area S = " + axis_num(p.area_contour) +
               (p.area_closed ? " (closed form " + std::string(p.area_closed->equation) + ")" : ""));
   return pc;
 }

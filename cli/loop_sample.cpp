@@ -1,10 +1,10 @@
 // loop_sample.cpp: `spmscan loop sample` — points x(α), y(α) of a loop as CSV or JSON.
-#include <charconv>
 #include <cmath>
 #include <memory>
 #include <numbers>
 
 #include "commands.hpp"
+#include "model/param_check.hpp"
 
 namespace spmscan::cli {
 namespace {
@@ -52,18 +52,11 @@ std::vector<double> sample_alphas(const Curve& c, const SampleOptions& o) {
   return alphas;
 }
 
-// Shortest text that reads back to the same double.
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return {buf, r.ptr};
-}
-
 std::string csv(const Curve& c, const std::vector<double>& alphas) {
   std::string s = "alpha_rad,x,y\n";
   for (double a : alphas) {
     const CurvePoint<double> p = c.at(a);
-    s += number(a) + "," + number(p.x) + "," + number(p.y) + "\n";
+    s += check::num(a) + "," + check::num(p.x) + "," + check::num(p.y) + "\n";
   }
   return s;
 }

@@ -1,11 +1,13 @@
 // plot.cpp: the loop picture — cairo surfaces, nice ticks, branches, arrows, dots, legend.
 #include "plot.hpp"
+#include "number_text.hpp"
 
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -80,9 +82,7 @@ std::string tick_text(double v, double step) {
   } else {
     std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   }
-  std::string s = buf;
-  if (!s.empty() && s[0] == '-') s = "−" + s.substr(1);
-  return s;
+  return with_true_minus(buf);
 }
 
 // An axis over the padded data range; the ticks are the multiples of `step` inside it, so the
@@ -366,16 +366,20 @@ std::vector<std::string> wrap_to_width(cairo_t* cr, const std::string& t, double
   return out;
 }
 
-void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
-            const std::vector<PlotPoints>& points, const PlotStyle& s, double x0, double y0,
-            double width) {
-  const double line = 17.0, pad = 12.0;
-  auto fit_font = [&](const std::string& t, double size, bool bold, double room) {
-    font(cr, size, bold);  // shrink a line that would overflow the panel
-    const double w = text_width(cr, t);
-    if (w > room) font(cr, size * room / w, bold);
-  };
-  double y = y0 + pad;
+constexpr double kLegendLine = 17.0, kLegendPad = 12.0;  // legend line pitch and panel margin
+
+// Sets the font at `size`, shrunk so that t fits `room` (a line must not overflow the panel).
+void fit_font(cairo_t* cr, const std::string& t, double size, bool bold, double room) {
+  font(cr, size, bold);
+  const double w = text_width(cr, t);
+  if (w > room) font(cr, size * room / w, bold);
+}
+
+// Each curve's legend lines from y on, in its colour: a swatch and the heading, then the
+// parameters. Returns the y below them.
+double legend_curves(cairo_t* cr, const std::vector<PlotCurve>& curves, double x0, double y,
+                     double width) {
+  const double pad = kLegendPad;
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const Rgb c = kPalette[i % std::size(kPalette)];
     const auto& lines = curves[i].legend;
@@ -393,22 +397,20 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
       const std::vector<std::string> pieces =
           k == 0 ? wrap_to_width(cr, lines[k], size, true, room) : std::vector{lines[k]};
       for (const std::string& piece : pieces) {
-        fit_font(piece, size, k == 0, room);
+        fit_font(cr, piece, size, k == 0, room);
         text(cr, piece, x0 + pad + indent, y, 0.0, 0.0);
-        y += line;
+        y += kLegendLine;
       }
     }
     y += 8;
   }
-  // The key to the line styles and markers, in neutral ink.
-  y += 4;
-  set(cr, kGrid);
-  cairo_set_line_width(cr, 1.0);
-  cairo_move_to(cr, x0 + pad, y);
-  cairo_line_to(cr, x0 + width - pad, y);
-  cairo_stroke(cr);
-  y += 12;
-  const Rgb key{0.35, 0.35, 0.35};
+  return y;
+}
+
+// The key's line for each series of measured points: three dots of its tone and its name.
+double legend_points(cairo_t* cr, const std::vector<PlotPoints>& points, double x0, double y,
+                     double width) {
+  const double pad = kLegendPad;
   for (std::size_t k = 0; k < points.size(); ++k) {  // three dots of the series' tone
     cairo_new_path(cr);
     for (int d = 0; d < 3; ++d) {
@@ -418,10 +420,18 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
     set(cr, kDotPalette[k % std::size(kDotPalette)], 0.8);
     cairo_fill(cr);
     set(cr, kInk);
-    fit_font(points[k].legend, 12.5, false, width - 2 * pad - 44);
+    fit_font(cr, points[k].legend, 12.5, false, width - 2 * pad - 44);
     text(cr, points[k].legend, x0 + pad + 44, y + 6, 0.0, 0.5);
-    y += line + 2;
+    y += kLegendLine + 2;
   }
+  return y;
+}
+
+// The key to the line styles and markers, in neutral ink (corners only when a curve has one).
+double legend_styles(cairo_t* cr, const std::vector<PlotCurve>& curves, const PlotStyle& s,
+                     double x0, double y, double width) {
+  const double pad = kLegendPad;
+  const Rgb key{0.35, 0.35, 0.35};
   const struct {
     const char* text;
     int kind;  // −2 ascending line, −1 descending line, else a MarkedPoint::Kind
@@ -445,10 +455,28 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
       continue;
     }
     set(cr, kInk);
-    fit_font(it.text, 12.5, false, width - 2 * pad - 44);
+    fit_font(cr, it.text, 12.5, false, width - 2 * pad - 44);
     text(cr, it.text, x0 + pad + 44, y + 6, 0.0, 0.5);
-    y += line + 2;
+    y += kLegendLine + 2;
   }
+  return y;
+}
+
+// The legend panel at (x0, y0): the curves, a rule, the key; framed.
+void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
+            const std::vector<PlotPoints>& points, const PlotStyle& s, double x0, double y0,
+            double width) {
+  const double pad = kLegendPad;
+  double y = legend_curves(cr, curves, x0, y0 + pad, width);
+  y += 4;
+  set(cr, kGrid);
+  cairo_set_line_width(cr, 1.0);
+  cairo_move_to(cr, x0 + pad, y);
+  cairo_line_to(cr, x0 + width - pad, y);
+  cairo_stroke(cr);
+  y += 12;
+  y = legend_points(cr, points, x0, y, width);
+  y = legend_styles(cr, curves, s, x0, y, width);
   set(cr, {0.8, 0.8, 0.8});
   cairo_set_line_width(cr, 1.0);
   cairo_rectangle(cr, std::round(x0) + 0.5, std::round(y0) + 0.5, std::round(width),
@@ -456,14 +484,9 @@ void legend(cairo_t* cr, const std::vector<PlotCurve>& curves,
   cairo_stroke(cr);
 }
 
-void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<PlotPoints>& points,
-          const PlotStyle& s) {
-  const double W = s.width, H = s.height;
-  const double legend_w = std::clamp(W * 0.3, 220.0, 320.0);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-
-  // The data range of every branch and every marked point.
+// The data range of every branch, every marked point and every measured point.
+std::array<double, 4> data_range(const std::vector<PlotCurve>& curves,
+                                 const std::vector<PlotPoints>& points, const PlotStyle& s) {
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
   auto extend = [&](double x, double y) {
     xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, y), yhi = std::max(yhi, y);
@@ -480,33 +503,31 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<P
     for (std::size_t i = 0; i < std::min(p.x.size(), p.y.size()); ++i)
       extend(p.x[i], p.y[i]);
   }
-  const Axis ax = Axis::fit(xlo, xhi), ay = Axis::fit(ylo, yhi);
-  const double left = std::max(84.0, widest_y_tick(cr, ay) + 44.0);
-  Frame f{left, 62.0, W - legend_w - 28.0, H - 62.0, ax, ay};
+  return {xlo, xhi, ylo, yhi};
+}
 
+// The title and subtitle, centred over the frame.
+void titles(cairo_t* cr, const Frame& f, const PlotStyle& s) {
   set(cr, kInk);
   font(cr, 18.0, true);
-  text(cr, s.title, (f.left + W - 16.0) / 2, s.subtitle.empty() ? 18.0 : 10.0, 0.5, 0.0);
+  text(cr, s.title, (f.left + s.width - 16.0) / 2, s.subtitle.empty() ? 18.0 : 10.0, 0.5, 0.0);
   if (!s.subtitle.empty()) {
     set(cr, {0.35, 0.35, 0.35});
     font(cr, 13.0);
-    text(cr, s.subtitle, (f.left + W - 16.0) / 2, 34.0, 0.5, 0.0);
+    text(cr, s.subtitle, (f.left + s.width - 16.0) / 2, 34.0, 0.5, 0.0);
   }
-  axes(cr, f, s);
+}
 
-  cairo_save(cr);
-  cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
-  cairo_clip(cr);
-  for (std::size_t k = 0; k < points.size(); ++k)
-    dots(cr, points[k], k, f);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+// Both branches of every curve: ascending solid, descending dashed, with direction arrows.
+void branches(cairo_t* cr, const std::vector<PlotCurve>& curves, bool over_data, const PlotStyle& s,
+              const Frame& f) {
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const Rgb c = kPalette[i % std::size(kPalette)];
     for (Branch b : {Branch::kDescending, Branch::kAscending}) {
       const auto pts = branch_polyline(curves[i], b, s.samples, f);
       const bool dashed = b == Branch::kDescending;
       set(cr, c);
-      cairo_set_line_width(cr, points.empty() ? 2.2 : 1.8);  // thinner over data: it shows
+      cairo_set_line_width(cr, over_data ? 1.8 : 2.2);  // thinner over data: it shows
       cairo_set_dash(cr, dashed ? kDescendingDash : nullptr, dashed ? 2 : 0, 0);
       stroke_polyline(cr, pts);
       cairo_set_dash(cr, nullptr, 0, 0);
@@ -516,29 +537,55 @@ void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<P
       }
     }
   }
-  if (s.marks) {
-    Labels labels(f);
-    for (const auto& c : curves) {
-      for (const auto& m : c.marks)
-        labels.block({f.px(m.x), f.py(m.y)});
+}
+
+// Every curve's marked points with their labels, placed away from the marks and the curve's
+// centre.
+void marks(cairo_t* cr, const std::vector<PlotCurve>& curves, const Frame& f) {
+  Labels labels(f);
+  for (const auto& c : curves) {
+    for (const auto& m : c.marks)
+      labels.block({f.px(m.x), f.py(m.y)});
+  }
+  font(cr, 12.5);
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const Rgb c = kPalette[i % std::size(kPalette)];
+    double cx = 0, cy = 0;
+    for (const auto& m : curves[i].marks) {
+      cx += m.x;
+      cy += m.y;
     }
-    font(cr, 12.5);
-    for (std::size_t i = 0; i < curves.size(); ++i) {
-      const Rgb c = kPalette[i % std::size(kPalette)];
-      double cx = 0, cy = 0;
-      for (const auto& m : curves[i].marks) {
-        cx += m.x;
-        cy += m.y;
-      }
-      const auto n = static_cast<double>(std::max<std::size_t>(curves[i].marks.size(), 1));
-      const Pt centre{f.px(cx / n), f.py(cy / n)};
-      for (const auto& m : curves[i].marks) {
-        marker(cr, m.kind, f.px(m.x), f.py(m.y), c);
-        set(cr, darker(c));
-        if (!m.label.empty()) labels.place(cr, m.label, {f.px(m.x), f.py(m.y)}, centre);
-      }
+    const auto n = static_cast<double>(std::max<std::size_t>(curves[i].marks.size(), 1));
+    const Pt centre{f.px(cx / n), f.py(cy / n)};
+    for (const auto& m : curves[i].marks) {
+      marker(cr, m.kind, f.px(m.x), f.py(m.y), c);
+      set(cr, darker(c));
+      if (!m.label.empty()) labels.place(cr, m.label, {f.px(m.x), f.py(m.y)}, centre);
     }
   }
+}
+
+void draw(cairo_t* cr, const std::vector<PlotCurve>& curves, const std::vector<PlotPoints>& points,
+          const PlotStyle& s) {
+  const double W = s.width, H = s.height;
+  const double legend_w = std::clamp(W * 0.3, 220.0, 320.0);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const auto [xlo, xhi, ylo, yhi] = data_range(curves, points, s);
+  const Axis ax = Axis::fit(xlo, xhi), ay = Axis::fit(ylo, yhi);
+  const double left = std::max(84.0, widest_y_tick(cr, ay) + 44.0);
+  Frame f{left, 62.0, W - legend_w - 28.0, H - 62.0, ax, ay};
+  titles(cr, f, s);
+  axes(cr, f, s);
+
+  cairo_save(cr);
+  cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
+  cairo_clip(cr);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    dots(cr, points[k], k, f);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  branches(cr, curves, !points.empty(), s, f);
+  if (s.marks) marks(cr, curves, f);
   cairo_restore(cr);
   legend(cr, curves, points, s, f.right + 20.0, f.top, legend_w);
 }

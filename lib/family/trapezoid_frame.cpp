@@ -33,19 +33,8 @@ double stationary(const Curve& c, double lo, double hi) {
   return 0.5 * (lo + hi);
 }
 
-}  // namespace
-
-std::vector<double> trp_s_corners(double shift, double d) {
-  // trp_s kinks where it reaches ±1 and leaves it: u = ±w and T/2 ± w with w = (D − d)/4.
-  const double w = (kPulsePeriod - 2.0 * d) / 4.0, h = kPulsePeriod / 2.0;
-  return {wrap(w - shift), wrap(w + d - shift), wrap(h + w - shift), wrap(h + w + d - shift)};
-}
-
-std::vector<double> trp_c_corners(double shift, double d) {
-  return trp_s_corners(shift + kPulsePeriod / 4.0, d);
-}
-
-CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) {
+// The candidates wrapped into [0, 2π), sorted, without duplicates (2π ≡ 0 included).
+std::vector<double> wrapped_unique(const std::vector<double>& candidates) {
   std::vector<double> alphas;
   for (double a : candidates)
     alphas.push_back(wrap(a));
@@ -54,16 +43,23 @@ CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) 
       std::unique(alphas.begin(), alphas.end(), [](double u, double v) { return v - u < 1e-12; }),
       alphas.end());
   if (alphas.size() > 1 && alphas.back() - alphas.front() > kTwoPi - 1e-12) alphas.pop_back();
+  return alphas;
+}
 
+// The curve's extent |x|, |y| over 64 samples (1 where it is 0): the scale of its directions.
+std::pair<double, double> extent(const Curve& c) {
   double sx = 0.0, sy = 0.0;
   for (int i = 0; i < 64; ++i) {
     const CurvePoint<double> p = c.at(kTwoPi * i / 64);
     sx = std::max(sx, std::abs(p.x)), sy = std::max(sy, std::abs(p.y));
   }
-  sx = sx > 0.0 ? sx : 1.0, sy = sy > 0.0 ? sy : 1.0;
+  return {sx > 0.0 ? sx : 1.0, sy > 0.0 ? sy : 1.0};
+}
 
-  // A corner: the direction of travel differs on the two sides (a bend or a reversal), or the
-  // curve stops or starts there.
+// A corner: the direction of travel differs on the two sides (a bend or a reversal), or the
+// curve stops or starts there.
+std::vector<double> corners_among(const Curve& c, const std::vector<double>& alphas) {
+  const auto [sx, sy] = extent(c);
   constexpr double h = 1e-8;
   std::vector<double> kinks;
   for (double a : alphas) {
@@ -73,8 +69,11 @@ CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) 
     if (still_l != still_r || std::hypot(l.first - r.first, l.second - r.second) > 1e-5)
       kinks.push_back(a);
   }
+  return kinks;
+}
 
-  // Extreme candidates: the corners and the interior roots of dy/dα between them.
+// Extreme candidates: the corners and the interior roots of dy/dα between them, sorted.
+std::vector<double> extreme_candidates(const Curve& c, const std::vector<double>& kinks) {
   std::vector<double> ext = kinks;
   const std::size_t nk = kinks.size();
   const double span0 = nk > 0 ? 0.0 : kTwoPi;
@@ -92,6 +91,21 @@ CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) 
     }
   }
   std::sort(ext.begin(), ext.end());
+  return ext;
+}
+
+// a moved by whole periods into [from, from + 2π), so corners at T/8 multiples stay exact.
+double into(double a, double from) {
+  while (a < from - 1e-12)
+    a += kTwoPi;
+  while (a >= from + kTwoPi - 1e-12)
+    a -= kTwoPi;
+  return a;
+}
+
+// The saturation points among the extreme candidates `ext`: where y arrives at its maximum and
+// then at its minimum; sets f's saturation, branch starts and y_scale.
+void set_saturation(const Curve& c, const std::vector<double>& ext, CornerFrame& f) {
   std::vector<double> ys;
   for (double a : ext)
     ys.push_back(c.at(a).y);
@@ -108,16 +122,6 @@ CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) 
     return from;
   };
   const std::size_t iu = arrival(0, hi), il = arrival(iu, lo);
-
-  // Whole periods are added to the wrapped α, so corners at T/8 multiples stay exact.
-  auto into = [](double a, double from) {
-    while (a < from - 1e-12)
-      a += kTwoPi;
-    while (a >= from + kTwoPi - 1e-12)
-      a -= kTwoPi;
-    return a;
-  };
-  CornerFrame f;
   const double up = into(ext[iu], -std::numbers::pi);  // the upper saturation point in [−π, π)
   double down = ext[il];
   while (down <= up)
@@ -129,6 +133,24 @@ CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) 
   const CurvePoint<double> pu = c.at(up), pd = c.at(down);
   f.saturation = {{up, pu.x, pu.y}, {down, pd.x, pd.y}};
   f.y_scale = std::max({std::abs(hi), std::abs(lo), 1e-300});
+}
+
+}  // namespace
+
+std::vector<double> trp_s_corners(double shift, double d) {
+  // trp_s kinks where it reaches ±1 and leaves it: u = ±w and T/2 ± w with w = (D − d)/4.
+  const double w = (kPulsePeriod - 2.0 * d) / 4.0, h = kPulsePeriod / 2.0;
+  return {wrap(w - shift), wrap(w + d - shift), wrap(h + w - shift), wrap(h + w + d - shift)};
+}
+
+std::vector<double> trp_c_corners(double shift, double d) {
+  return trp_s_corners(shift + kPulsePeriod / 4.0, d);
+}
+
+CornerFrame corner_frame(const Curve& c, const std::vector<double>& candidates) {
+  const std::vector<double> kinks = corners_among(c, wrapped_unique(candidates));
+  CornerFrame f;
+  set_saturation(c, extreme_candidates(c, kinks), f);
   for (double a : kinks) {
     const double k = into(a, f.ascending_start);
     const CurvePoint<double> p = c.at(k);

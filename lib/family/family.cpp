@@ -24,22 +24,6 @@ const FamilyParam* find_param(const FamilyInfo& info, std::string_view key) {
   return nullptr;
 }
 
-std::string range_text(const FamilyParam& p) {
-  switch (p.kind) {
-    case ParamKind::kBoolean:
-      return "true or false";
-    case ParamKind::kOddInteger:
-      return "an odd integer " + num(p.min) + " … " + num(p.max);
-    case ParamKind::kInteger:
-      return "an integer " + num(p.min) + " … " + num(p.max);
-    case ParamKind::kReal:
-      break;
-  }
-  const std::string lo = p.min_open ? " < " : " ≤ ";
-  const std::string hi = p.max_open ? " < " : " ≤ ";
-  return num(p.min) + lo + p.key + hi + num(p.max);
-}
-
 bool in_range(const FamilyParam& p, double v) {
   if (!std::isfinite(v)) return false;
   if (p.min_open ? !(v > p.min) : !(v >= p.min)) return false;
@@ -68,6 +52,22 @@ std::string names_list() {
 }
 
 }  // namespace
+
+std::string family_param_range(const FamilyParam& p) {
+  switch (p.kind) {
+    case ParamKind::kBoolean:
+      return "true or false";
+    case ParamKind::kOddInteger:
+      return "an odd integer " + num(p.min) + " … " + num(p.max);
+    case ParamKind::kInteger:
+      return "an integer " + num(p.min) + " … " + num(p.max);
+    case ParamKind::kReal:
+      break;
+  }
+  const std::string lo = p.min_open ? " < " : " ≤ ";
+  const std::string hi = p.max_open ? " < " : " ≤ ";
+  return num(p.min) + lo + p.key + hi + num(p.max);
+}
 
 double FamilySpec::get(std::string_view key) const {
   if (auto it = values.find(std::string(key)); it != values.end()) return it->second;
@@ -110,7 +110,7 @@ Result<FamilySpec> validate_family(const FamilySpec& spec, const std::string& pa
   for (const FamilyParam& p : info->params) {
     const auto it = spec.values.find(p.key);
     const double v = it == spec.values.end() ? p.fallback : it->second;
-    if (!in_range(p, v)) return bad(path + "/" + p.key, v, range_text(p), p.meaning);
+    if (!in_range(p, v)) return bad(path + "/" + p.key, v, family_param_range(p), p.meaning);
     out.values[p.key] = v;
   }
   const int parts = static_cast<int>(spec.parts.size());

@@ -143,6 +143,10 @@ const FamilyInfo* family_by_name(std::string_view name);
 /// "/parts/1/gamma_deg".
 Result<FamilySpec> validate_family(const FamilySpec& spec, const std::string& path = "");
 
+/// A parameter's allowed values in words, e.g. "an odd integer 1 … 99" or "0 < bx ≤ 1e12"
+/// (validate_family's, and the schema codec's, text of the range).
+std::string family_param_range(const FamilyParam& p);
+
 /// Validates the spec and builds its curve; errors name the field by its JSON path.
 Result<std::shared_ptr<const FamilyCurve>> make_family(const FamilySpec& spec,
                                                        const std::string& path = "");

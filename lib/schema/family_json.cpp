@@ -138,22 +138,6 @@ ordered_json key_schema(const FamilyParam& p) {
 
 }  // namespace
 
-std::string family_param_range(const FamilyParam& p) {
-  using check::num;
-  switch (p.kind) {
-    case ParamKind::kBoolean:
-      return "true or false";
-    case ParamKind::kOddInteger:
-      return "an odd integer " + num(p.min) + " … " + num(p.max);
-    case ParamKind::kInteger:
-      return "an integer " + num(p.min) + " … " + num(p.max);
-    case ParamKind::kReal:
-      break;
-  }
-  return num(p.min) + (p.min_open ? " < " : " ≤ ") + p.key + (p.max_open ? " < " : " ≤ ") +
-         num(p.max);
-}
-
 Result<FamilySpec> family_spec_from_json(const json& j, const std::string& path) {
   auto read = read_spec(j, path);
   if (!read) return read;

@@ -20,9 +20,6 @@ Result<FamilySpec> family_spec_from_json(const nlohmann::json& j, const std::str
 /// family built from parts, "parts" with each part's own "family".
 nlohmann::json to_json(const FamilySpec& spec);
 
-/// A parameter's allowed values in words, e.g. "an odd integer 1 … 99" or "0 < bx ≤ 1e12".
-std::string family_param_range(const FamilyParam& p);
-
 /// The registry as JSON: per family its name, title, equations, figure, parts range and keys
 /// (key, kind, default, min, max, open ends, range in words, meaning) — `spmscan loop families`.
 nlohmann::ordered_json families_json();

@@ -6,6 +6,7 @@
 
 #include "api/handlers.hpp"
 #include "api/settings_json.hpp"
+#include "engine/snapshot.hpp"
 #include "fit/fit.hpp"
 #include "schema/loop_json.hpp"
 
@@ -17,10 +18,6 @@ namespace {
 
 constexpr std::size_t kMaxFitPoints = 200000;  // a fit runs on the API thread: bound its time
 constexpr std::size_t kMaxNameLength = 64;
-
-bool same_model(const engine::Settings& s, const config::ModelProfile& p) {
-  return s.loops == p.loops && s.hce.minor_split_exponent == p.hce.minor_split_exponent;
-}
 
 // A profile saved through the API (a configured name is never one).
 std::optional<config::ModelProfile> saved_profile(const Context& c, const std::string& name) {
@@ -51,7 +48,7 @@ std::string read_name(config::Fields& f) {
 json model_reply(const Context& c, const engine::Settings& s) {
   json m = model_json(s);
   const auto p = find_profile(c, s.profile);
-  m["profile_modified"] = !p || !same_model(s, *p);
+  m["profile_modified"] = !p || !engine::same_model(s, *p);
   return m;
 }
 

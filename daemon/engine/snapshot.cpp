@@ -59,10 +59,6 @@ std::uint32_t line_samples(const Trajectory& t) {
 
 }  // namespace
 
-bool same_model(const Settings& a, const Settings& b) {
-  return a.loops == b.loops && a.hce.minor_split_exponent == b.hce.minor_split_exponent;
-}
-
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
   const RasterConfig &f = a.frame, &g = b.frame;
   return a.mode == b.mode && f.pixels_per_line == g.pixels_per_line && f.lines == g.lines &&

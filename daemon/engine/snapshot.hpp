@@ -40,8 +40,12 @@ struct Snapshot {
   std::uint64_t loops_generation = 0;   ///< +1 whenever the loops or HCE options change
 };
 
-/// True when two settings have the same compensator (loops and HCE options).
-bool same_model(const Settings& a, const Settings& b);
+/// True when a and b have the same compensator (loops and HCE options): two Settings, or
+/// Settings and a config profile (anything with `loops` and `hce`).
+template <class A, class B>
+bool same_model(const A& a, const B& b) {
+  return a.loops == b.loops && a.hce.minor_split_exponent == b.hce.minor_split_exponent;
+}
 /// True when two trajectory configurations describe the same scan.
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b);
 /// True when two user drift configurations are the same.

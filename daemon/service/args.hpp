@@ -16,10 +16,11 @@ struct Args {
   std::string error;          ///< why the command line is refused (empty when it is not)
 };
 
-/// Parses argv[1…] ("--config PATH" or "--config=PATH", likewise --log-level).
+/// Parses argv[1…] ("--config PATH" or "--config=PATH", likewise --log-level); an unknown or
+/// malformed argument sets `error`.
 Args parse_args(const std::vector<std::string>& argv);
 
 /// The --help text.
-const char* usage();
+std::string usage();
 
 }  // namespace spmscan::service

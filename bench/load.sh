@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # load.sh: spmscand on the sim driver at 100 kHz, scanning, under 64 clients flooding status.get
-# plus one subscriber that never reads, beside an unloaded run of the same script: RT overruns,
+# plus one subscriber that never reads, beside an unloaded run of the same script: status.get round
+# trips of 1, 16 and 64 closed-loop clients (RTT_SECONDS, RTT_REPEATS), RT overruns,
 # wake-up latency percentiles, status.get round trips, the stalled subscriber's drop, RSS before
 # and after — one JSON figure per line on stdout (bench/bench_report.hpp's fields).
 #   bench/load.sh [BUILD_DIR]                  the load (LOAD_SECONDS, default 20 s per window)
@@ -101,6 +102,12 @@ if [ -n "$soak" ]; then
   stop_daemon
   exit 0
 fi
+
+# API round trips: status.get by 1, 16 and 64 closed-loop clients while scanning, RTT_REPEATS
+# interleaved rounds of RTT_SECONDS each (medians, with the one-client baseline of the same run).
+start_daemon api
+"$client" rtt "$sock" "${RTT_SECONDS:-3}" "${RTT_REPEATS:-5}" "100 kHz sim scan"
+stop_daemon
 
 window=$((secs + secs / 4))  # bench_daemon rtt: one client alone for secs/4, then the flood for secs
 

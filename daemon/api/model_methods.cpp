@@ -5,6 +5,7 @@
 #include "api/handlers.hpp"
 #include "codec/model_json.hpp"
 #include "codec/settings_json.hpp"
+#include "engine/snapshot.hpp"
 
 namespace spmscan::api {
 
@@ -13,13 +14,6 @@ using nlohmann::json;
 namespace {
 
 constexpr std::size_t kMaxNameLength = 64;
-
-// engine::same_model is the one rule of "the same compensator".
-bool same_model(const engine::Settings& s, const config::ModelProfile& p) {
-  engine::Settings t = s;
-  p.apply_to(t);
-  return engine::same_model(s, t);
-}
 
 // A profile saved through the API (a configured name is never one).
 std::optional<config::ModelProfile> saved_profile(const Context& c, const std::string& name) {
@@ -50,7 +44,7 @@ std::string read_name(config::Fields& f) {
 json model_reply(const Context& c, const engine::Settings& s) {
   json m = model_json(s);
   const auto p = find_profile(c, s.profile);
-  m["profile_modified"] = !p || !same_model(s, *p);
+  m["profile_modified"] = !p || !engine::same_model(s, *p);
   return m;
 }
 

@@ -3,6 +3,7 @@
 
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
+#include "model/units.hpp"
 #include "scan/window.hpp"
 
 namespace spmscan::api {
@@ -10,8 +11,6 @@ namespace spmscan::api {
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 // A state command of the engine: no params, true when accepted.
 void add_command(rpc::Server& server, Context& ctx, const std::string& name,

@@ -59,16 +59,6 @@ std::uint32_t line_samples(const Trajectory& t) {
 
 }  // namespace
 
-bool same_model(const Settings& a, const Settings& b) {
-  for (int i = 0; i < 2; ++i) {
-    const HceOptions &p = a.hce[i], &q = b.hce[i];
-    if (p.minor_split_exponent != q.minor_split_exponent || p.minor_loops != q.minor_loops) {
-      return false;
-    }
-  }
-  return a.loops == b.loops && a.families == b.families;
-}
-
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
   return a == b;  // every member, the frame's included (defaulted operator==)
 }

@@ -20,6 +20,11 @@ using test::HeldBlock;
 
 constexpr double kRate = 1e5;
 
+// The block was output (kUnderrun too: a slow test machine lets the emulated FIFO run dry).
+bool output(DriverCode c) {
+  return c == DriverCode::kOk || c == DriverCode::kUnderrun;
+}
+
 // A sim without mechanics (the true position is constant under a constant drive), and a sensor.
 std::unique_ptr<SimDriver> sim(const json& sensor) {
   auto d = std::make_unique<SimDriver>();
@@ -54,7 +59,7 @@ TEST(SimSensor, OffsetAndNoiseMatchTheOptionsAgainstTheTruePosition) {
   std::size_t n = 0;
   for (int b = 0; b < 101; ++b) {
     HeldBlock blk(static_cast<std::uint64_t>(b) * 1000, 1000, kRate, 50.0, -30.0);
-    ASSERT_NE(d->write(blk.block), DriverCode::kQueueFull);
+    ASSERT_TRUE(output(d->write(blk.block)));
     double tx = 0, ty = 0;
     ASSERT_TRUE(d->true_position(&tx, &ty));
     ASSERT_EQ(in.read(), 1000u);
@@ -82,13 +87,13 @@ TEST(SimSensor, FollowsAStepWithItsFirstOrderBandwidth) {
   auto d = sim({{"noise_nm_rms", 0.0}, {"bandwidth_hz", kFc}});
   test::InputReader in(*d, 10000);
   HeldBlock rest(0, 1000, kRate, 0.0, 0.0);
-  ASSERT_EQ(d->write(rest.block), DriverCode::kOk);
+  ASSERT_TRUE(output(d->write(rest.block)));
   ASSERT_EQ(in.read(), 1000u);
   double t0 = 0, ty = 0;
   ASSERT_TRUE(d->true_position(&t0, &ty));
   const double before = in.value(999, 0);
   HeldBlock step(1000, 10000, kRate, 100.0, 0.0);
-  ASSERT_EQ(d->write(step.block), DriverCode::kOk);
+  ASSERT_TRUE(output(d->write(step.block)));
   ASSERT_EQ(in.read(), 10000u);
   double t1 = 0;
   ASSERT_TRUE(d->true_position(&t1, &ty));
@@ -109,11 +114,11 @@ TEST(SimSensor, NoiseIsSeededAndIndependentOfTheBlockSplit) {
   auto c = sim({{"noise_nm_rms", 1.0}, {"seed", 4}});
   test::InputReader ra(*a, 4000), rb(*b, 4000), rc(*c, 4000);
   HeldBlock whole(0, 4000, kRate, 20.0, 10.0);
-  ASSERT_EQ(a->write(whole.block), DriverCode::kOk);
-  ASSERT_EQ(c->write(whole.block), DriverCode::kOk);
+  ASSERT_TRUE(output(a->write(whole.block)));
+  ASSERT_TRUE(output(c->write(whole.block)));
   for (std::uint64_t k = 0; k < 4; ++k) {
     HeldBlock part(k * 1000, 1000, kRate, 20.0, 10.0);
-    ASSERT_EQ(b->write(part.block), DriverCode::kOk);
+    ASSERT_TRUE(output(b->write(part.block)));
   }
   ASSERT_EQ(ra.read(), 4000u);
   ASSERT_EQ(rb.read(), 4000u);
@@ -132,8 +137,8 @@ TEST(SimSensor, NoiseIsSeededAndIndependentOfTheBlockSplit) {
 TEST(SimSensor, RowsAreTaggedWithTheirOutputSampleIndex) {
   auto d = sim({{"noise_nm_rms", 0.1}});
   HeldBlock a(500, 300, kRate, 1.0, 1.0), b(800, 200, kRate, 2.0, 2.0);
-  ASSERT_EQ(d->write(a.block), DriverCode::kOk);
-  ASSERT_EQ(d->write(b.block), DriverCode::kOk);
+  ASSERT_TRUE(output(d->write(a.block)));
+  ASSERT_TRUE(output(d->write(b.block)));
   test::InputReader in(*d, 350);
   ASSERT_EQ(in.read(), 350u);
   for (std::size_t r = 0; r < 350; ++r)

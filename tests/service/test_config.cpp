@@ -39,9 +39,10 @@ TEST(Config, EmbeddedDefaultIsValid) {
   const DaemonConfig& c = r.value();
   EXPECT_EQ(c.source, "(embedded default)");
   EXPECT_EQ(c.driver, "sim");
-  EXPECT_TRUE(c.driver_options.is_object() && c.driver_options.empty());
+  EXPECT_EQ(c.driver_options, nlohmann::json({{"fifo_samples", 16384}}));  // README: the lead
   EXPECT_DOUBLE_EQ(c.setup.sample_rate_hz, 1e5);
-  EXPECT_DOUBLE_EQ(c.setup.period_s, 1e-3);
+  EXPECT_DOUBLE_EQ(c.setup.period_s, 4e-3);
+  EXPECT_EQ(c.setup.lead_periods, 32);
   ASSERT_EQ(c.profiles.count("default"), 1u);
   for (const LoopParams& p : c.profiles.at("default").loops) {
     EXPECT_DOUBLE_EQ(p.a, 31.26);

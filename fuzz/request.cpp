@@ -116,7 +116,8 @@ std::string fingerprint(fuzz::Rig& rig) {
       {"limits", api::limits_json(s.limits)},
       {"correction", api::correction_json(s.correction)},
       {"loops", {to_json(s.loops[0]), to_json(s.loops[1])}},
-      {"hce", {s.hce.minor_split_exponent, static_cast<int>(s.hce.minor_loops), s.hce_enabled}},
+      {"model", api::model_json(s)},  // both axes' loops, families and minor-loop laws
+      {"hce_enabled", s.hce_enabled},
       {"z", s.z_volts_per_nm},
       {"profile", s.profile},
       {"state", static_cast<int>(st.state)},

@@ -12,6 +12,9 @@ function(spmscan_test_suite folder)
   if(sources)
     add_executable(test_${folder} ${sources})
     target_link_libraries(test_${folder} PRIVATE ${ARGN} GTest::gtest_main)
+    # The source tree, for tests that read its config/ and docs/ (independent of how __FILE__
+    # is spelled: ccache's base_dir makes it relative).
+    target_compile_definitions(test_${folder} PRIVATE SPMSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()

@@ -100,6 +100,7 @@ void Renderer::fault(Fault f) {
   move_pending_ = false;
   set_state(State::kFault);
   event(Event::Kind::kFaultLatched);
+  publish_status();  // a fault latched between blocks (a driver's fault event) shows at once
 }
 
 void Renderer::driver_result(DriverCode c, int queue_full_limit) {

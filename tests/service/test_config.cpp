@@ -14,10 +14,9 @@ namespace {
 
 using nlohmann::json;
 
-// config/spmscand.json beside this test's source tree (CMake compiles with absolute paths).
+// config/spmscand.json of the source tree (SPMSCAN_SOURCE_DIR, from tests/CMakeLists.txt).
 std::string source_config_path() {
-  std::string here = __FILE__;
-  return here.substr(0, here.rfind("/tests/service/")) + "/config/spmscand.json";
+  return std::string(SPMSCAN_SOURCE_DIR) + "/config/spmscand.json";
 }
 
 json default_json() {

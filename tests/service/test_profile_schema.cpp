@@ -13,10 +13,11 @@ namespace {
 
 using nlohmann::json;
 
+// config/<name> of the source tree (SPMSCAN_SOURCE_DIR, from tests/CMakeLists.txt).
 json source_json(const std::string& name) {
-  const std::string here = __FILE__;
-  std::ifstream in(here.substr(0, here.rfind("/tests/service/")) + "/config/" + name);
-  return json::parse(in, nullptr, false);
+  std::ifstream in(std::string(SPMSCAN_SOURCE_DIR) + "/config/" + name);
+  EXPECT_TRUE(in) << name;
+  return json::parse(in);  // a missing or broken schema fails the test, never passes it
 }
 
 std::set<std::string> keys(const json& j) {

@@ -18,16 +18,16 @@ namespace {
 
 using nlohmann::json;
 
-// config/<name> beside this test's source tree (as test_config.cpp finds spmscand.json).
+// config/<name> of the source tree (SPMSCAN_SOURCE_DIR, from tests/CMakeLists.txt).
 json source_schema(const std::string& name) {
-  const std::string here = __FILE__;
-  std::ifstream in(here.substr(0, here.rfind("/tests/service/")) + "/config/" + name);
+  std::ifstream in(std::string(SPMSCAN_SOURCE_DIR) + "/config/" + name);
   EXPECT_TRUE(in) << name;
   return json::parse(in);
 }
 
 constexpr const char* kConfig = "spmscand.schema.json";
 constexpr const char* kApi = "api-params.schema.json";
+constexpr const char* kProfile = "profile.schema.json";
 
 struct Bound {
   const char* schema;   ///< the file under config/
@@ -104,10 +104,12 @@ const std::vector<Bound>& bounds() {
        kMaxNm},
       {kConfig, "/properties/defaults/properties/correction/properties/slew_V_per_s/maximum",
        api::kMaxSlewV},
-      {kConfig, "/properties/profiles/additionalProperties/properties/minor_split_exponent/minimum",
+      {kProfile, "/$defs/profile/properties/minor_split_exponent/minimum",
        HceOptions::kMinSplitExponent},
-      {kConfig, "/properties/profiles/additionalProperties/properties/minor_split_exponent/maximum",
+      {kProfile, "/$defs/profile/properties/minor_split_exponent/maximum",
        HceOptions::kMaxSplitExponent},
+      {kProfile, "/$defs/minorLoop/properties/p/minimum", HceOptions::kMinSplitExponent},
+      {kProfile, "/$defs/minorLoop/properties/p/maximum", HceOptions::kMaxSplitExponent},
       {kApi, "/$defs/scan.frame.set/properties/centre_x_nm/minimum", -kMaxNm},
       {kApi, "/$defs/scan.frame.set/properties/centre_x_nm/maximum", kMaxNm},
       {kApi, "/$defs/scan.frame.set/properties/centre_y_nm/minimum", -kMaxNm},
@@ -161,9 +163,11 @@ const std::vector<Bound>& bounds() {
 }
 
 TEST(SchemaBounds, EachDocumentedBoundEqualsItsConstant) {
-  const json config = source_schema(kConfig), api_params = source_schema(kApi);
+  const json config = source_schema(kConfig), api_params = source_schema(kApi),
+             profile = source_schema(kProfile);
   for (const Bound& b : bounds()) {
-    const json& schema = std::string(b.schema) == kConfig ? config : api_params;
+    const std::string file = b.schema;
+    const json& schema = file == kConfig ? config : file == kApi ? api_params : profile;
     const json::json_pointer at(b.pointer);
     ASSERT_TRUE(schema.contains(at)) << b.schema << " has no " << b.pointer;
     ASSERT_TRUE(schema.at(at).is_number()) << b.schema << b.pointer;

@@ -43,7 +43,7 @@ Setup daemon_default() {
   Setup s{*cfg, cfg->defaults, 0};
   const auto& profile = cfg->profiles.at(cfg->defaults.profile);
   s.settings.loops = profile.loops;
-  s.settings.hce = profile.hce;
+  profile.apply_to(s.settings);
   s.block = static_cast<std::size_t>(cfg->setup.sample_rate_hz * cfg->setup.period_s + 0.5);
   return s;
 }
@@ -106,7 +106,7 @@ void BM_HceTwoAxes(benchmark::State& state) {
   std::vector<HceAxis> axes;
   for (int a = 0; a < 2; ++a) {
     auto loop = Loop::make(s.settings.loops[a]);
-    auto axis = loop ? HceAxis::make(*loop, s.settings.hce) : Result<HceAxis>(loop.error());
+    auto axis = loop ? HceAxis::make(*loop, s.settings.hce[a]) : Result<HceAxis>(loop.error());
     if (!axis) {
       skip(state, "loop refused: " + axis.error().message());
       return;

@@ -7,6 +7,7 @@
 # DAEMON_BENCH_UNDERRUN_SECONDS (60) the underrun run; the whole takes ≈ 6 minutes. Timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/daemon_lib.sh
 build=${1:-build-bench}
 daemon=$build/daemon/spmscand
 client=$build/bench/bench_daemon
@@ -44,14 +45,7 @@ start_daemon() {
     \"driver\": {\"name\": \"null\", \"options\": {}},
     \"api\": {\"socket_path\": \"$sock\", \"max_line_bytes\": 8388608},
     \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
-  RUNTIME_DIRECTORY=$tmp/run STATE_DIRECTORY=$tmp/state \
-    "$daemon" --config "$tmp/spmscand.json" 2>>"$tmp/daemon.log" &
-  pid=$!
-  for _ in $(seq 300); do
-    "$client" call "$sock" status.get >/dev/null 2>&1 && break
-    kill -0 "$pid" 2>/dev/null || { cat "$tmp/daemon.log" >&2; exit 1; }
-    sleep 0.05
-  done
+  bench_start_daemon "$daemon" "$tmp/spmscand.json" "$client" "$tmp/daemon.log"
   "$client" call "$sock" scan.start >/dev/null
 }
 

@@ -13,6 +13,7 @@
 # (-DSPMSCAN_BENCH=ON). Timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/daemon_lib.sh
 build=build-bench
 soak=""
 while [ $# -gt 0 ]; do
@@ -57,14 +58,7 @@ start_daemon() {
     \"api\": {\"socket_path\": \"$sock\", \"max_clients\": $((clients + 16)),
               \"max_status_rate_hz\": $rate},
     \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
-  RUNTIME_DIRECTORY=$tmp/run STATE_DIRECTORY=$tmp/state \
-    "$daemon" --config "$tmp/spmscand.json" 2>>"$log" &
-  pid=$!
-  for _ in $(seq 300); do
-    "$bench" call "$sock" status.get >/dev/null 2>&1 && break
-    kill -0 "$pid" 2>/dev/null || { cat "$log" >&2; exit 1; }
-    sleep 0.05
-  done
+  bench_start_daemon "$daemon" "$tmp/spmscand.json" "$bench" "$log"
   "$bench" call "$sock" scan.start >/dev/null
   sleep 3  # the correction and approach, then frames
 }

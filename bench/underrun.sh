@@ -10,6 +10,7 @@
 # those leads below the default. Timings are reported, never asserted.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. bench/daemon_lib.sh
 runs=${UNDERRUN_RUNS:-5}
 secs=${UNDERRUN_SECONDS:-60}
 if [ "${1:-}" = "--quick" ]; then
@@ -55,14 +56,7 @@ run_once() {
   "$client" config config/spmscand.json "{\"engine\": {\"lead_periods\": $1},
     \"api\": {\"socket_path\": \"$sock\"}, \"log_level\": \"warn\"}" >"$tmp/spmscand.json"
   rm -rf "$tmp/state" && mkdir -p "$tmp/state"
-  RUNTIME_DIRECTORY=$tmp/run STATE_DIRECTORY=$tmp/state \
-    "$daemon" --config "$tmp/spmscand.json" 2>>"$tmp/daemon.log" &
-  pid=$!
-  for _ in $(seq 300); do
-    "$client" call "$sock" status.get >/dev/null 2>&1 && break
-    kill -0 "$pid" 2>/dev/null || { cat "$tmp/daemon.log" >&2; exit 1; }
-    sleep 0.05
-  done
+  bench_start_daemon "$daemon" "$tmp/spmscand.json" "$client" "$tmp/daemon.log"
   if [ "$2" = 1 ]; then
     stress-ng --cpu "$cores" --timeout $((secs + 30))s --quiet >/dev/null 2>&1 &
     stress=$!

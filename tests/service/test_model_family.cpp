@@ -204,6 +204,13 @@ TEST(ModelFamily, ModelFitReadsACsvOfTheDataDirectoryOnly) {
     f << "1,2\n3,x\n";
   }
   EXPECT_EQ(rig.error("model.fit", {{"axis", "x"}, {"csv", "bad.csv"}})["data"]["field"], "/csv:2");
+  {  // a number beyond a double (and one that is not finite) is refused at its line
+    std::ofstream f(rig.cfg.data_dir + "/huge.csv");
+    f << "1,2\n3,4\n1e400,5\n";
+  }
+  const json huge = rig.error("model.fit", {{"axis", "x"}, {"csv", "huge.csv"}});
+  EXPECT_EQ(huge["data"]["field"], "/csv:3") << huge.dump();
+  EXPECT_EQ(huge["data"]["value"], "1e400,5") << huge.dump();
 }
 
 }  // namespace

@@ -15,6 +15,9 @@ struct FitPoints {
   std::vector<double> displacement_nm;
 };
 
+/// Most points model.fit takes (inline arrays or CSV rows): bounds a fit's time on the worker.
+inline constexpr std::size_t kMaxFitPoints = 200000;
+
 /// The largest CSV file model.fit reads (bytes): 200 000 points of two 20-digit numbers.
 inline constexpr std::size_t kMaxFitCsvBytes = 64u << 20;
 

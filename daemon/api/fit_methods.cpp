@@ -16,8 +16,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxFitPoints = 200000;  // bounds a fit's time on the request worker
-
 std::vector<double> read_points(config::Fields& f, const std::string& key) {
   const json& v = config::required(f, key, "an array of numbers");
   const std::string at = f.path(key);

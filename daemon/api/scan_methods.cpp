@@ -4,6 +4,7 @@
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
 #include "model/units.hpp"
+#include "scan/point_move.hpp"
 #include "scan/window.hpp"
 
 namespace spmscan::api {
@@ -54,12 +55,12 @@ json move_to(const json& params, Context& c) {
   config::required(f, "y_nm", "a number (sample y, nm)");
   f.number("x_nm", m.x_nm, -kMaxNm, kMaxNm, "nm");
   f.number("y_nm", m.y_nm, -kMaxNm, kMaxNm, "nm");
-  f.positive("speed_nm_s", m.speed_nm_s, 1e12, "nm/s");
+  f.positive("speed_nm_s", m.speed_nm_s, PointMoveConfig::kMaxSpeedNmS, "nm/s");
   double approach_deg = 0;
-  f.number("approach_deg", approach_deg, -360, 360, "°");
+  f.number("approach_deg", approach_deg, -kMaxAngleDeg, kMaxAngleDeg, "°");
   m.approach_rad = approach_deg * kRadPerDeg;
-  f.number("approach_nm", m.approach_nm, 0, 1e9, "nm");
-  f.number("settle_s", m.settle_s, 0, 3600, "s");
+  f.number("approach_nm", m.approach_nm, 0, kMaxNm, "nm");
+  f.number("settle_s", m.settle_s, 0, PointMoveConfig::kMaxSettleS, "s");
   f.finish();
   auto r = c.engine.move_to(m);
   if (!r) {

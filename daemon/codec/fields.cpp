@@ -24,6 +24,19 @@ std::string child_path(const std::string& path, const std::string& key) {
   return path + (json::json_pointer() / key).to_string();
 }
 
+ParamError at_pointer(ParamError e, const std::string& prefix, const std::string& path) {
+  if (e.field.rfind(prefix + ".", 0) != 0) return e;
+  std::string at = path;
+  std::size_t from = prefix.size() + 1;
+  while (from <= e.field.size()) {
+    const std::size_t dot = std::min(e.field.find('.', from), e.field.size());
+    at = child_path(at, e.field.substr(from, dot - from));
+    from = dot + 1;
+  }
+  e.field = at;
+  return e;
+}
+
 std::string join(const std::vector<std::string>& names, const std::string& sep) {
   std::string s;
   for (const auto& n : names)

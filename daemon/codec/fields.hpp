@@ -25,6 +25,11 @@ struct FieldError {
 /// `path` + "/" + key, the key escaped as RFC 6901 demands.
 std::string child_path(const std::string& path, const std::string& key);
 
+/// An error whose field is a dotted lib/engine name under `prefix` ("limits.x.max_V" under
+/// "limits") renamed to the JSON pointer of that member under `path` ("" → "/x/max_V"): the one
+/// place where the engine's field names meet the JSON's. Other fields are left as they are.
+ParamError at_pointer(ParamError e, const std::string& prefix, const std::string& path);
+
 /// The members of one JSON object. Each reader writes its output only when the key is present
 /// (so partial updates keep the other values) and throws FieldError naming the key's JSON path,
 /// the value and the allowed range on a wrong type or value. finish() refuses keys no reader

@@ -52,10 +52,9 @@ AxisLoop read_loop(const json& j, const std::string& path) {
   auto loop = Loop::make(p.value());
   if (!loop)
     throw config::FieldError{ParamError{path, j.dump(), "a valid loop", loop.error().message()}};
-  auto axis = HceAxis::make(loop.value());
-  if (!axis) {
+  if (auto ok = HceAxis::invertible(loop.value()); !ok) {
     throw config::FieldError{ParamError{
-        path, j.dump(), "a loop the HCE can invert (harmonic y, odd n)", axis.error().message()}};
+        path, j.dump(), "a loop the HCE can invert (harmonic y, odd n)", ok.error().message()}};
   }
   return {p.value(), std::nullopt};
 }

@@ -7,10 +7,14 @@
 #include <numbers>
 
 #include "codec/fields.hpp"
+#include "engine/limits_check.hpp"
 #include "hce/axis.hpp"
 #include "model/loop.hpp"
 #include "model/param_check.hpp"
+#include "scan/cycloid.hpp"
 #include "scan/raster.hpp"
+#include "scan/raster_idle.hpp"
+#include "scan/spiral.hpp"
 #include "scan/window.hpp"
 #include "schema/loop_json.hpp"
 
@@ -60,11 +64,11 @@ void read_frame(const json& j, const std::string& path, double sample_rate_hz,
   f.positive("size_y_nm", w.size_y_nm, kMaxNm, "nm");
   if (f.has("angle_deg")) {  // converted only when given: a partial update keeps the bits
     double angle_deg = 0;
-    f.number("angle_deg", angle_deg, -360, 360, "°");
+    f.number("angle_deg", angle_deg, -kMaxAngleDeg, kMaxAngleDeg, "°");
     w.rotation_rad = angle_deg / kDegPerRad;
   }
-  f.integer("pixels_per_line", r.pixels_per_line, 1, 65536);
-  f.integer("lines", r.lines, 1, 65536);
+  f.integer("pixels_per_line", r.pixels_per_line, 1, RasterConfig::kMaxCount);
+  f.integer("lines", r.lines, 1, RasterConfig::kMaxCount);
   // Exactly one of line rate and tip speed sets the timing: giving one (> 0) clears the other.
   const json* rate = f.get("line_rate_hz");
   const json* speed = f.get("tip_speed_nm_s");
@@ -75,10 +79,10 @@ void read_frame(const json& j, const std::string& path, double sample_rate_hz,
            "line_rate_hz or tip_speed_nm_s sets the timing, not both");
   }
   if (rate_set) {
-    f.positive("line_rate_hz", r.line_rate_hz, 1e6, "Hz");
+    f.positive("line_rate_hz", r.line_rate_hz, RasterConfig::kMaxLineRateHz, "Hz");
     r.tip_speed_nm_s = 0;
   } else if (speed_set) {
-    f.positive("tip_speed_nm_s", r.tip_speed_nm_s, kMaxSlewNm, "nm/s");
+    f.positive("tip_speed_nm_s", r.tip_speed_nm_s, RasterConfig::kMaxTipSpeedNmS, "nm/s");
     r.line_rate_hz = 0;
   } else if (rate != nullptr || speed != nullptr) {
     const bool only_zeros =
@@ -87,8 +91,10 @@ void read_frame(const json& j, const std::string& path, double sample_rate_hz,
     refuse(at, rate != nullptr ? *rate : *speed, "a number > 0",
            only_zeros ? "line_rate_hz or tip_speed_nm_s must be > 0" : "not a number");
   }
-  f.number("backward_speed_ratio", r.backward_speed_ratio, 0.01, 100);
-  f.number("overscan", r.overscan, 0, 1, "(fraction of the line at each end)");
+  f.number("backward_speed_ratio", r.backward_speed_ratio, RasterConfig::kMinBackwardSpeedRatio,
+           RasterConfig::kMaxBackwardSpeedRatio);
+  f.number("overscan", r.overscan, 0, RasterConfig::kMaxOverscan,
+           "(fraction of the line at each end)");
   f.finish();
   r.line_length_nm = r.tip_speed_nm_s > 0 ? w.size_x_nm : 0.0;
   r.sample_rate_hz = sample_rate_hz;
@@ -125,15 +131,16 @@ void read_mode(const json& j, const std::string& path, TrajectoryConfig& out) {
   std::string name = scan_mode_name(out.mode);
   f.string("mode", name, {"raster", "raster_idle", "circle", "spiral", "cycloid"});
   scan_mode_from_name(name.c_str(), &out.mode);
-  f.number("idle_speed_ratio", out.idle_speed_ratio, 1, 100);
+  f.number("idle_speed_ratio", out.idle_speed_ratio, RasterIdle::kMinIdleSpeedRatio,
+           RasterIdle::kMaxIdleSpeedRatio);
   f.boolean("spiral_constant_linear_speed", out.spiral_constant_linear_speed);
-  f.integer("spiral_turns", out.spiral_turns, 1, 65536);
+  f.integer("spiral_turns", out.spiral_turns, 1, Spiral::kMaxTurns);
   const json* r = f.get("cycloid_radius");
   if (r != nullptr) {
     const std::string allowed = "0 < cycloid_radius ≤ 1 (frame units)";
     if (!r->is_number()) refuse(f.path("cycloid_radius"), *r, allowed, "not a number");
     const double v = r->get<double>();
-    if (!(v > 0 && v <= 1)) refuse(f.path("cycloid_radius"), *r, allowed);
+    if (!(v > 0 && v <= Cycloid::kMaxRadius)) refuse(f.path("cycloid_radius"), *r, allowed);
     out.cycloid_radius = v;
   }
   f.finish();
@@ -177,7 +184,8 @@ void read_window(const json& j, const std::string& path, engine::Settings& s) {
   constexpr double kSlope = WindowConfig::kMaxPlaneSlope;
   f.number("plane_gx", out.plane_gx, -kSlope, kSlope, "nm/nm");
   f.number("plane_gy", out.plane_gy, -kSlope, kSlope, "nm/nm");
-  f.number("z_volts_per_nm", s.z_volts_per_nm, -1000, 1000, "V/nm");
+  f.number("z_volts_per_nm", s.z_volts_per_nm, -engine::Settings::kMaxZVoltsPerNm,
+           engine::Settings::kMaxZVoltsPerNm, "V/nm");
   f.finish();
 }
 
@@ -192,7 +200,8 @@ json window_json(const engine::Settings& s) {
 void read_drift(const json& j, const std::string& path, UserDriftConfig& out) {
   Fields f(j, path);
   if (const json* v = f.object("velocity_nm_s")) {
-    read_axis_pair(*v, f.path("velocity_nm_s"), out.velocity_nm_s, 1e4, "nm/s");
+    read_axis_pair(*v, f.path("velocity_nm_s"), out.velocity_nm_s, UserDriftConfig::kMaxVelocityNmS,
+                   "nm/s");
   }
   const json* offset = f.get("offset_nm");
   const json* table = f.get("table");
@@ -210,8 +219,9 @@ void read_drift(const json& j, const std::string& path, UserDriftConfig& out) {
   if (table != nullptr) {
     const std::string at = f.path("table");
     if (!table->is_array()) refuse(at, *table, "an array of {t_s, x_nm, y_nm}", "wrong type");
-    if (table->size() > kMaxKnots) {
-      refuse(at, json(table->size()), "at most " + std::to_string(kMaxKnots) + " knots");
+    if (table->size() > UserDriftConfig::kMaxKnots) {
+      refuse(at, json(table->size()),
+             "at most " + std::to_string(UserDriftConfig::kMaxKnots) + " knots");
     }
     std::vector<DriftKnot> knots;
     knots.reserve(table->size());
@@ -220,7 +230,7 @@ void read_drift(const json& j, const std::string& path, UserDriftConfig& out) {
       Fields kf((*table)[i], k);
       DriftKnot knot;
       config::required(kf, "t_s", "0 … 1e9 s");
-      kf.number("t_s", knot.t_s, 0, 1e9, "s");
+      kf.number("t_s", knot.t_s, 0, UserDriftConfig::kMaxTimeS, "s");
       if (i > 0 && !(knot.t_s > knots.back().t_s)) {
         refuse(kf.path("t_s"), (*table)[i]["t_s"], "> " + check::num(knots.back().t_s) + " s",
                "t_s must increase strictly");
@@ -254,17 +264,10 @@ void read_limits(const json& j, const std::string& path, engine::Limits& out) {
     cf.positive("slew_V_per_s", l.slew_V_per_s, kMaxSlewV, "V/s");
     cf.number("park_V", l.park_V, -kMaxVolts, kMaxVolts, "V");
     cf.finish();
-    if (!(l.max_V > l.min_V)) {
-      throw config::FieldError{ParamError{
-          cf.path("max_V"), check::num(l.max_V), "> min_V = " + check::num(l.min_V) + " V", {}}};
-    }
-    if (!check::within(l.park_V, l.min_V, l.max_V)) {
-      throw config::FieldError{
-          ParamError{cf.path("park_V"),
-                     check::num(l.park_V),
-                     check::num(l.min_V) + " … " + check::num(l.max_V) + " V (min_V … max_V)",
-                     {}}};
-    }
+    // Coherence (max_V > min_V, park_V inside) by the engine's one rule, against no hard limit.
+    const engine::ChannelLimits widest{-kMaxVolts, kMaxVolts, kMaxSlewV, 0.0};
+    if (auto r = engine::check_channel_limits(l, widest, "limits"); !r)
+      throw config::FieldError{config::at_pointer(r.error(), "limits", f.path(kAxisNames[c]))};
   }
   f.positive("centre_slew_nm_s", out.centre_slew_nm_s, kMaxSlewNm, "nm/s");
   f.positive("size_slew_nm_s", out.size_slew_nm_s, kMaxSlewNm, "nm/s");
@@ -320,23 +323,8 @@ std::vector<Bound> bounds(engine::Limits& l, const engine::Limits& hard, const s
 }  // namespace
 
 void check_within(const engine::Limits& l, const engine::Limits& hard, const std::string& path) {
-  engine::Limits copy = l;
-  for (const Bound& b : bounds(copy, hard, path)) {
-    const bool wider = b.upper ? *b.value > b.hard : *b.value < b.hard;
-    if (wider) {
-      throw config::FieldError{ParamError{
-          b.field, check::num(*b.value),
-          (b.upper ? "≤ " : "≥ ") + check::num(b.hard) + " " + b.unit + " (the hard limit)",
-          "limits.set may only narrow the configured limits"}};
-    }
-  }
-  const double deg = l.rotation_slew_rad_s * kDegPerRad;
-  if (l.rotation_slew_rad_s > hard.rotation_slew_rad_s) {
-    throw config::FieldError{ParamError{
-        path + "/rotation_slew_deg_s", check::num(deg),
-        "≤ " + check::num(hard.rotation_slew_rad_s * kDegPerRad) + " °/s (the hard limit)",
-        "limits.set may only narrow the configured limits"}};
-  }
+  if (auto r = engine::check_limits(l, hard); !r)
+    throw config::FieldError{config::at_pointer(r.error(), "limits", path)};
 }
 
 engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
@@ -369,8 +357,9 @@ engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
 void read_correction(const json& j, const std::string& path, CorrectionParams& out) {
   Fields f(j, path);
   f.positive("slew_V_per_s", out.slew_v_per_s, kMaxSlewV, "V/s");
-  f.number("settle_s", out.settle_s, 0, 60, "s");
-  f.number("error_per_open_span", out.error_per_open_span, 0, 1);
+  f.number("settle_s", out.settle_s, 0, CorrectionParams::kMaxSettleS, "s");
+  f.number("error_per_open_span", out.error_per_open_span, 0,
+           CorrectionParams::kMaxErrorPerOpenSpan);
   f.finish();
 }
 

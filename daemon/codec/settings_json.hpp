@@ -18,10 +18,10 @@ namespace spmscan::api {
 
 /// |min_V|, |max_V|, |park_V| (V): no amplifier drives a piezo beyond this.
 inline constexpr double kMaxVolts = 1e4;
-inline constexpr double kMaxSlewV = 1e9;          ///< slew_V_per_s (V/s)
-inline constexpr double kMaxSlewNm = 1e12;        ///< centre/size slew, tip speed (nm/s)
-inline constexpr double kMaxSlewDeg = 1e6;        ///< rotation_slew_deg_s (°/s)
-inline constexpr std::size_t kMaxKnots = 100000;  ///< drift table knots
+inline constexpr double kMaxSlewV = 1e9;       ///< slew_V_per_s (V/s)
+inline constexpr double kMaxSlewNm = 1e12;     ///< centre/size slew, tip speed (nm/s)
+inline constexpr double kMaxSlewDeg = 1e6;     ///< rotation_slew_deg_s (°/s)
+inline constexpr double kMaxAngleDeg = 360.0;  ///< |angle_deg|, |approach_deg| (°)
 
 // Every read_* applies the members present in `j` to `out` (partial update: absent members keep
 // their values) and throws config::FieldError naming the JSON path (`path` prefixes it), the
@@ -52,7 +52,8 @@ nlohmann::json drift_json(const UserDriftConfig& d);  ///< {velocity_nm_s, table
 void read_limits(const nlohmann::json& j, const std::string& path, engine::Limits& out);
 nlohmann::json limits_json(const engine::Limits& l);  ///< the limits object
 
-/// Refuses (FieldError) limits wider than `hard` anywhere, naming the field and the hard limit.
+/// Refuses (FieldError) limits wider than `hard` anywhere by the engine's one rule
+/// (engine::check_limits), its field names mapped onto JSON pointers under `path`.
 void check_within(const engine::Limits& l, const engine::Limits& hard, const std::string& path);
 /// `l` narrowed to `hard` where it exceeds it; each change is described in `notes`.
 engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,

@@ -30,15 +30,20 @@ std::string env(const char* name) {
 
 void read_setup(const json& j, engine::EngineSetup& s) {
   Fields f(j, "/engine");
-  f.number("sample_rate_hz", s.sample_rate_hz, 1e3, 2e5, "Hz");
-  f.number("period_s", s.period_s, 1e-4, 1e-2, "s");
-  f.integer("lead_periods", s.lead_periods, 1, 64);
-  f.integer("rt_priority", s.rt_priority, 0, 99);
+  f.number("sample_rate_hz", s.sample_rate_hz, engine::EngineSetup::kMinSampleRateHz,
+           engine::EngineSetup::kMaxSampleRateHz, "Hz");
+  f.number("period_s", s.period_s, engine::EngineSetup::kMinPeriodS,
+           engine::EngineSetup::kMaxPeriodS, "s");
+  f.integer("lead_periods", s.lead_periods, 1, engine::EngineSetup::kMaxLeadPeriods);
+  f.integer("rt_priority", s.rt_priority, 0, engine::EngineSetup::kMaxRtPriority);
   f.boolean("lock_memory", s.lock_memory);
-  f.integer("cpu", s.cpu, -1, 1023);
-  f.size("stack_bytes", s.stack_bytes, 64 * 1024, 8 * 1024 * 1024);
-  f.number("heartbeat_timeout_s", s.heartbeat_timeout_s, 0.01, 60, "s");
-  f.number("underrun_fault_s", s.underrun_fault_s, 1e-4, 10, "s");
+  f.integer("cpu", s.cpu, -1, engine::EngineSetup::kMaxCpu);
+  f.size("stack_bytes", s.stack_bytes, engine::EngineSetup::kMinStackBytes,
+         engine::EngineSetup::kMaxStackBytes);
+  f.number("heartbeat_timeout_s", s.heartbeat_timeout_s, engine::EngineSetup::kMinHeartbeatS,
+           engine::EngineSetup::kMaxHeartbeatS, "s");
+  f.number("underrun_fault_s", s.underrun_fault_s, engine::EngineSetup::kMinUnderrunFaultS,
+           engine::EngineSetup::kMaxUnderrunFaultS, "s");
   f.boolean("stage_timing", s.stage_timing);
   f.finish();
   // A period must hold a whole number of samples for the blocks to tile time exactly.
@@ -84,18 +89,20 @@ void read_api(const json& j, rpc::ServerConfig& a) {
     t.string("address", a.tcp_address);
     if (auto r = rpc::tcp_bind_address(a.tcp_address); !r) throw FieldError{r.error()};
     int port = a.tcp_port;
-    t.integer("port", port, 1, 65535);
+    t.integer("port", port, 1, rpc::ServerConfig::kMaxPort);
     a.tcp_port = static_cast<unsigned short>(port);
     t.boolean("allow_remote", a.tcp_allow_remote);
     t.string("token_file", a.tcp_token_file);
     t.finish();
   }
   check_tcp(a);
-  f.size("max_batch", a.max_batch, 1, 4096);
-  f.size("max_line_bytes", a.max_line_bytes, 1024, 64u << 20);
-  f.size("send_queue_messages", a.send_queue_messages, 1, 1u << 16);
-  f.size("max_clients", a.max_clients, 1, 4096);
-  f.number("max_status_rate_hz", a.max_status_rate_hz, 0.1, 1000, "Hz");
+  f.size("max_batch", a.max_batch, 1, rpc::ServerConfig::kMaxBatch);
+  f.size("max_line_bytes", a.max_line_bytes, rpc::ServerConfig::kMinLineBytes,
+         rpc::ServerConfig::kMaxLineBytes);
+  f.size("send_queue_messages", a.send_queue_messages, 1, rpc::ServerConfig::kMaxSendQueue);
+  f.size("max_clients", a.max_clients, 1, rpc::ServerConfig::kMaxClients);
+  f.number("max_status_rate_hz", a.max_status_rate_hz, rpc::ServerConfig::kMinMaxStatusRateHz,
+           rpc::ServerConfig::kMaxMaxStatusRateHz, "Hz");
   f.finish();
 }
 

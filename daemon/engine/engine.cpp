@@ -33,29 +33,30 @@ constexpr std::size_t kCommandsPerPeriod = 16;
 using rt::now_ns;
 
 Result<bool> check_setup(const EngineSetup& s, const DriverInfo& info) {
-  if (!within(s.sample_rate_hz, 1e3, 2e5))
+  if (!within(s.sample_rate_hz, EngineSetup::kMinSampleRateHz, EngineSetup::kMaxSampleRateHz))
     return bad("sample_rate_hz", s.sample_rate_hz, "1000 … 200000 Hz");
   if (s.sample_rate_hz > info.max_update_rate_hz) {
     return bad("sample_rate_hz", s.sample_rate_hz,
                "≤ " + check::num(info.max_update_rate_hz) + " Hz (the " + info.name +
                    " driver's maximum update rate)");
   }
-  if (!within(s.period_s, 1e-4, 1e-2)) return bad("period_s", s.period_s, "1e-4 … 1e-2 s");
+  if (!within(s.period_s, EngineSetup::kMinPeriodS, EngineSetup::kMaxPeriodS))
+    return bad("period_s", s.period_s, "1e-4 … 1e-2 s");
   if (s.sample_rate_hz * s.period_s < 1.0) {
     return bad("period_s", s.period_s, "≥ 1/sample_rate_hz",
                "a period renders at least one sample");
   }
-  if (s.lead_periods < 1 || s.lead_periods > 64)
+  if (s.lead_periods < 1 || s.lead_periods > EngineSetup::kMaxLeadPeriods)
     return ParamError{"lead_periods", std::to_string(s.lead_periods), "1 … 64", {}};
-  if (s.rt_priority < 0 || s.rt_priority > 99)
+  if (s.rt_priority < 0 || s.rt_priority > EngineSetup::kMaxRtPriority)
     return ParamError{"rt_priority", std::to_string(s.rt_priority), "0 … 99 (0: SCHED_OTHER)", {}};
-  if (s.cpu < -1 || s.cpu >= CPU_SETSIZE)
+  if (s.cpu < -1 || s.cpu > EngineSetup::kMaxCpu || s.cpu >= CPU_SETSIZE)
     return ParamError{"cpu", std::to_string(s.cpu), "−1 (none) or a CPU number", {}};
-  if (s.stack_bytes < 64 * 1024 || s.stack_bytes > 8 * 1024 * 1024)
+  if (s.stack_bytes < EngineSetup::kMinStackBytes || s.stack_bytes > EngineSetup::kMaxStackBytes)
     return ParamError{"stack_bytes", std::to_string(s.stack_bytes), "65536 … 8388608", {}};
-  if (!within(s.heartbeat_timeout_s, 1e-2, 60.0))
+  if (!within(s.heartbeat_timeout_s, EngineSetup::kMinHeartbeatS, EngineSetup::kMaxHeartbeatS))
     return bad("heartbeat_timeout_s", s.heartbeat_timeout_s, "0.01 … 60 s");
-  if (!within(s.underrun_fault_s, 1e-4, 10.0))
+  if (!within(s.underrun_fault_s, EngineSetup::kMinUnderrunFaultS, EngineSetup::kMaxUnderrunFaultS))
     return bad("underrun_fault_s", s.underrun_fault_s, "1e-4 … 10 s");
   return true;
 }
@@ -81,6 +82,7 @@ struct Engine::Impl {
         hard(h),
         settings(first.settings),
         ranges{compensable(first)},
+        accepted(first),
         snaps(first) {}
 
   void loop();
@@ -114,8 +116,11 @@ struct Engine::Impl {
             AxisRange{s.hce[1].y_min(), s.hce[1].y_max()}};
   }
   std::array<AxisRange, 2> ranges;
+  // The last accepted snapshot: the next one reuses its compensators when the model is the
+  // same (make_snapshot), so only a model change builds an HceAxis. Guarded by api_mu.
+  Snapshot accepted;
   std::uint64_t version = 1, drift_generation = 0, loops_generation = 0;
-  std::mutex api_mu;  // serializes apply() callers (non-RT threads only)
+  mutable std::mutex api_mu;  // serializes apply() callers (non-RT threads only)
   // Guards `settings` for readers beside apply(): held for a copy, never during the check.
   mutable std::mutex settings_mu;
 
@@ -484,7 +489,7 @@ void Engine::shutdown(double timeout_s) {
 
 Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_limits) {
   std::lock_guard lock(api_mu);
-  auto snap = make_snapshot(s, setup, hard_limits);
+  auto snap = make_snapshot(s, setup, hard_limits, &accepted);
   if (!snap) return snap.error();
   const Status now = status.load();
   State st;
@@ -521,6 +526,7 @@ Result<std::uint64_t> Engine::Impl::apply(const Settings& s, const Limits& hard_
     settings = snap->settings;
     ranges = compensable(snap.value());
   }
+  accepted = std::move(snap.value());
   hard = hard_limits;
   return version;
 }
@@ -544,7 +550,8 @@ const Limits& Engine::hard_limits() const {
 }
 
 RangeCheck Engine::check_range(const Settings& s) const {
-  auto snap = make_snapshot(s, impl_->setup, impl_->hard);
+  std::lock_guard lock(impl_->api_mu);
+  auto snap = make_snapshot(s, impl_->setup, impl_->hard, &impl_->accepted);
   if (!snap) return RangeCheck{false, {}, {}};
   return frame_range(snap.value(), impl_->status.load().drift.applied);
 }

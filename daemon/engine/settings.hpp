@@ -34,6 +34,16 @@ struct EngineSetup {
   /// The persisted-output page (engine/output_page.hpp) the RT thread writes every period;
   /// empty for none. Set by the daemon (<state_dir>/outputs.page), not by the config.
   std::string output_page_path;
+
+  // The bounds check_setup() applies (their one home; the config and its schema use them).
+  static constexpr double kMinSampleRateHz = 1e3, kMaxSampleRateHz = 2e5;  ///< sample_rate_hz
+  static constexpr double kMinPeriodS = 1e-4, kMaxPeriodS = 1e-2;          ///< period_s
+  static constexpr int kMaxLeadPeriods = 64;                               ///< lead_periods ≥ 1
+  static constexpr int kMaxRtPriority = 99;                                ///< rt_priority ≥ 0
+  static constexpr int kMaxCpu = 1023;  ///< cpu ≥ −1 (CPU_SETSIZE − 1 on glibc)
+  static constexpr std::size_t kMinStackBytes = 64 * 1024, kMaxStackBytes = 8 * 1024 * 1024;
+  static constexpr double kMinHeartbeatS = 1e-2, kMaxHeartbeatS = 60.0;  ///< heartbeat_timeout_s
+  static constexpr double kMinUnderrunFaultS = 1e-4, kMaxUnderrunFaultS = 10.0;
 };
 
 /// Per-channel output limits (amplifier input volts, config.voltage_reference says which).
@@ -70,7 +80,8 @@ struct Settings {
   CorrectionParams correction{};    ///< compulsory correction before each scan
                                     ///< (correction.sample_rate_hz = the engine's rate)
   double z_volts_per_nm = 1.0;      ///< Z drive per nm of the plane term (−1000 … 1000)
-  std::string profile = "default";  ///< name of the model profile in use
+  static constexpr double kMaxZVoltsPerNm = 1e3;  ///< |z_volts_per_nm| at most
+  std::string profile = "default";                ///< name of the model profile in use
 };
 
 }  // namespace spmscan::engine

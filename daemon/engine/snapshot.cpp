@@ -15,35 +15,10 @@ namespace {
 using check::bad;
 using check::num;
 
-constexpr const char* kChannelNames[3] = {"x", "y", "z"};
-
 // The error of a lib object, its field put under the settings path `prefix`.
 ParamError under(std::string prefix, ParamError e) {
   e.field = prefix + "." + e.field;
   return e;
-}
-
-Result<bool> check_channel(const ChannelLimits& c, const ChannelLimits& h, const std::string& at) {
-  const std::string range = "[" + num(h.min_V) + ", " + num(h.max_V) + "] V (the hard limits)";
-  if (!(c.min_V >= h.min_V && c.min_V <= h.max_V)) return bad(at + ".min_V", c.min_V, range);
-  if (!(c.max_V >= h.min_V && c.max_V <= h.max_V)) return bad(at + ".max_V", c.max_V, range);
-  if (!(c.max_V > c.min_V)) return bad(at + ".max_V", c.max_V, "> min_V = " + num(c.min_V) + " V");
-  if (!(c.slew_V_per_s > 0.0 && c.slew_V_per_s <= h.slew_V_per_s)) {
-    return bad(at + ".slew_V_per_s", c.slew_V_per_s,
-               "0 < slew_V_per_s ≤ " + num(h.slew_V_per_s) + " V/s (the hard limit)");
-  }
-  if (!(c.park_V >= c.min_V && c.park_V <= c.max_V)) {
-    return bad(at + ".park_V", c.park_V, "[" + num(c.min_V) + ", " + num(c.max_V) + "] V",
-               "the park value lies inside the limits");
-  }
-  return true;
-}
-
-Result<bool> check_rate(double v, double hard, const std::string& field, const char* unit) {
-  if (!(v > 0.0 && v <= hard)) {
-    return bad(field, v, "0 < " + field + " ≤ " + num(hard) + " " + unit + " (the hard limit)");
-  }
-  return true;
 }
 
 // One line of the trajectory in samples: the raster's forward line, else a frame per line.
@@ -57,6 +32,25 @@ std::uint32_t line_samples(const Trajectory& t) {
   return static_cast<std::uint32_t>(std::clamp<std::uint64_t>(per_line, 1, 1u << 30));
 }
 
+// The compensator of axis i: the branch-table HCE of a family loop, else the closed-form one.
+Result<HceAxis> build_axis(const Settings& s, int i) {
+  const std::string at = "model.loops[" + std::to_string(i) + "]";
+  const HceOptions& opt = s.hce[i];
+  if (auto ok = check_options(opt); !ok) return under("model.hce", ok.error());
+  Result<HceAxis> axis = ParamError{};
+  if (s.families[i]) {
+    auto curve = make_family(*s.families[i]);
+    if (!curve) return under(at, curve.error());
+    axis = HceAxis::make(*curve.value(), opt);
+  } else {
+    auto loop = Loop::make(s.loops[i]);
+    if (!loop) return under(at, loop.error());
+    axis = HceAxis::make(loop.value(), opt);
+  }
+  if (!axis) return under(at, axis.error());  // the options passed above
+  return axis;
+}
+
 }  // namespace
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
@@ -67,27 +61,8 @@ bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {
   return a == b;
 }
 
-Result<bool> check_limits(const Limits& l, const Limits& hard) {
-  for (int c = 0; c < 3; ++c) {
-    auto r =
-        check_channel(l.channel[c], hard.channel[c], std::string("limits.") + kChannelNames[c]);
-    if (!r) return r.error();
-  }
-  if (auto r =
-          check_rate(l.centre_slew_nm_s, hard.centre_slew_nm_s, "limits.centre_slew_nm_s", "nm/s");
-      !r)
-    return r.error();
-  if (auto r = check_rate(l.size_slew_nm_s, hard.size_slew_nm_s, "limits.size_slew_nm_s", "nm/s");
-      !r)
-    return r.error();
-  if (auto r = check_rate(l.rotation_slew_rad_s, hard.rotation_slew_rad_s,
-                          "limits.rotation_slew_rad_s", "rad/s");
-      !r)
-    return r.error();
-  return true;
-}
-
-Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, const Limits& hard) {
+Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, const Limits& hard,
+                               const Snapshot* previous) {
   Settings s = in;
   s.trajectory.frame.sample_rate_hz = setup.sample_rate_hz;
   s.correction.sample_rate_hz = setup.sample_rate_hz;
@@ -96,25 +71,17 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
   if (!traj) return under("trajectory", traj.error());
   auto win = Window::make(s.window);
   if (!win) return under("window", win.error());
-  if (!(s.z_volts_per_nm >= -1e3 && s.z_volts_per_nm <= 1e3))
+  if (!(std::abs(s.z_volts_per_nm) <= Settings::kMaxZVoltsPerNm))
     return bad("z_volts_per_nm", s.z_volts_per_nm, "−1000 … 1000 V/nm");
 
   std::array<Result<HceAxis>, 2> axes{ParamError{}, ParamError{}};
+  const bool reuse = previous != nullptr && same_model(previous->settings, s);
+  for (int i = 0; i < 2; ++i) {
+    axes[i] = reuse ? Result<HceAxis>(previous->hce[i]) : build_axis(s, i);
+    if (!axes[i]) return axes[i].error();
+  }
   std::array<LinearGain, 2> linear{};
   for (int i = 0; i < 2; ++i) {
-    const std::string at = "model.loops[" + std::to_string(i) + "]";
-    const HceOptions& opt = s.hce[i];
-    if (auto ok = check_options(opt); !ok) return under("model.hce", ok.error());
-    if (s.families[i]) {  // a family loop: the branch-table HCE (HceAxis::make(FamilyCurve))
-      auto curve = make_family(*s.families[i]);
-      if (!curve) return under(at, curve.error());
-      axes[i] = HceAxis::make(*curve.value(), opt);
-    } else {
-      auto loop = Loop::make(s.loops[i]);
-      if (!loop) return under(at, loop.error());
-      axes[i] = HceAxis::make(loop.value(), opt);
-    }
-    if (!axes[i]) return under(at, axes[i].error());  // the options passed above
     const LoopParams& p = s.loops[i];
     linear[i] = {p.x0, p.y0, p.bx / p.by};
   }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 
+#include "engine/limits_check.hpp"
 #include "engine/settings.hpp"
 #include "hce/axis.hpp"
 #include "hce/correction.hpp"
@@ -52,14 +53,13 @@ bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b);
 /// True when two user drift configurations are the same.
 bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b);
 
-/// Checks `limits` against the hard ones (the API may only narrow them); the error names the
-/// field as "limits.x.max_V", "limits.centre_slew_nm_s", ….
-Result<bool> check_limits(const Limits& limits, const Limits& hard);
-
 /// Validates every field of s and builds the snapshot (version and generations left 0); the
 /// error names the field by its settings path ("trajectory.frame.lines", "window.size_x_nm",
 /// "model.loops[1].bx", "drift.table[2].t_s", "limits.y.slew_V_per_s", "correction.settle_s").
+/// When `previous` (an accepted snapshot) has the same model (same_model), its compensators
+/// are reused instead of built again: a frame, window or drift change never rebuilds the HCE.
 /// The range check (drive voltages over a frame) is separate: check_frame_range().
-Result<Snapshot> make_snapshot(const Settings& s, const EngineSetup& setup, const Limits& hard);
+Result<Snapshot> make_snapshot(const Settings& s, const EngineSetup& setup, const Limits& hard,
+                               const Snapshot* previous = nullptr);
 
 }  // namespace spmscan::engine

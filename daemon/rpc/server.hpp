@@ -118,6 +118,16 @@ struct ServerConfig {
   double max_status_rate_hz = 50.0;  ///< highest status.subscribe rate (≥ kMinStatusRateHz)
   std::size_t work_queue_per_client = kWorkQueuePerClient;  ///< lines of work queued per client
   std::size_t work_queue_total = kWorkQueueTotal;           ///< lines of work queued in all
+
+  // The bounds the config applies to these (their one home; spmscand.schema.json documents them).
+  static constexpr int kMaxPort = 65535;                   ///< tcp_port (lowest 1)
+  static constexpr std::size_t kMinLineBytes = 1024;       ///< max_line_bytes, lowest
+  static constexpr std::size_t kMaxLineBytes = 64u << 20;  ///< max_line_bytes, highest
+  static constexpr std::size_t kMaxBatch = 4096;           ///< max_batch (lowest 1)
+  static constexpr std::size_t kMaxSendQueue = 1u << 16;   ///< send_queue_messages (≥ 1)
+  static constexpr std::size_t kMaxClients = 4096;         ///< max_clients (lowest 1)
+  static constexpr double kMinMaxStatusRateHz = 0.1;       ///< max_status_rate_hz, lowest
+  static constexpr double kMaxMaxStatusRateHz = 1000.0;    ///< max_status_rate_hz, highest
 };
 
 /// The JSON-RPC server. Runs on the caller's io_context (the API thread) plus one request worker

@@ -45,8 +45,7 @@ HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions
   map_prev_ = map_;
 }
 
-Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
-  if (auto ok = check_options(options); !ok) return ok.error();
+Result<bool> HceAxis::invertible(const Loop& loop) {
   auto inv = HceInverse::make(loop);
   if (!inv) return inv.error();
   const LoopParams& p = loop.params();
@@ -54,6 +53,14 @@ Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
     return ParamError{"n", std::to_string(p.n), "an odd n (Leaf or Classical) for the HCE",
                       "a Crescent loop's branches are not one-to-one in x: no drive is unique"};
   }
+  return true;
+}
+
+Result<HceAxis> HceAxis::make(const Loop& loop, const HceOptions& options) {
+  if (auto ok = check_options(options); !ok) return ok.error();
+  if (auto ok = invertible(loop); !ok) return ok.error();
+  auto inv = HceInverse::make(loop);
+  if (!inv) return inv.error();
   const HceInverse& h = inv.value();
   const TurningPoint lower{h.saturation_drive(-1.0), h.y0() - h.by()};
   const TurningPoint upper{h.saturation_drive(1.0), h.y0() + h.by()};

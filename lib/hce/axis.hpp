@@ -89,6 +89,9 @@ class HceAxis : private detail::HceAxisState {
   /// The HCE of a loop; fails for loops it cannot invert in closed form (y not harmonic) and for
   /// Crescent loops (even n), whose branches are not one-to-one in x.
   static Result<HceAxis> make(const Loop& loop, const HceOptions& options = {});
+  /// What make(loop) refuses, without building the axis (no 8k-sample scan of the branches):
+  /// for a validator that only needs the answer.
+  static Result<bool> invertible(const Loop& loop);
   /// The HCE of a loop of any family: a double or triple loop refused (field "family"), a smooth
   /// loop by the closed form (bit-identical to make(Loop)), any other by a BranchTable
   /// (refused, saying where, when its branches are not one-to-one).

@@ -22,11 +22,13 @@ Result<CompulsoryCorrection> CompulsoryCorrection::make(const CorrectionParams& 
   if (!(p.slew_v_per_s > 0.0 && std::isfinite(p.slew_v_per_s))) {
     return bad("slew_v_per_s", p.slew_v_per_s, "a finite number > 0 V/s");
   }
-  if (!(p.settle_s >= 0.0 && p.settle_s <= 60.0)) return bad("settle_s", p.settle_s, "0 … 60 s");
+  if (!(p.settle_s >= 0.0 && p.settle_s <= CorrectionParams::kMaxSettleS))
+    return bad("settle_s", p.settle_s, "0 … 60 s");
   if (!(p.sample_rate_hz >= 1.0 && p.sample_rate_hz <= 1e7)) {
     return bad("sample_rate_hz", p.sample_rate_hz, "1 … 1e7 Hz");
   }
-  if (!(p.error_per_open_span >= 0.0 && p.error_per_open_span <= 1.0)) {
+  if (!(p.error_per_open_span >= 0.0 &&
+        p.error_per_open_span <= CorrectionParams::kMaxErrorPerOpenSpan)) {
     return bad("error_per_open_span", p.error_per_open_span, "0 … 1");
   }
   CompulsoryCorrection c;

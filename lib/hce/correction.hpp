@@ -11,6 +11,9 @@ struct CorrectionParams {
   double settle_s = 0.05;             ///< hold at the saturation drive before the reset; ≥ 0
   double sample_rate_hz = 10000.0;    ///< rate of the samples produced; 1 … 1e7 Hz
   double error_per_open_span = 0.01;  ///< estimated error per unit of open minor-loop span; ≥ 0
+
+  static constexpr double kMaxSettleS = 60.0;          ///< settle_s, longest
+  static constexpr double kMaxErrorPerOpenSpan = 1.0;  ///< error_per_open_span, largest
 };
 
 /// The estimated accumulated error of an axis's memory: error_per_open_span × the summed y-span

@@ -21,7 +21,7 @@ CompositeLoop::CompositeLoop(std::vector<CompositeTerm> terms, std::vector<Loop>
 
 Result<CompositeLoop> CompositeLoop::make(const std::vector<CompositeTerm>& terms) {
   if (terms.empty()) return ParamError{"terms", "[]", "a list of 1 … 16 terms", {}};
-  if (terms.size() > 16) {
+  if (terms.size() > kMaxTerms) {
     return ParamError{"terms", std::to_string(terms.size()) + " terms", "1 … 16 terms", {}};
   }
   std::vector<Loop> loops;

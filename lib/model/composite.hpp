@@ -24,6 +24,7 @@ class CompositeLoop final : public Curve {
  public:
   /// Validates every term (errors name the field as terms[i].field) and builds the sum.
   static Result<CompositeLoop> make(const std::vector<CompositeTerm>& terms);
+  static constexpr std::size_t kMaxTerms = 16;  ///< most terms of a composite (fewest 1)
 
   const std::vector<CompositeTerm>& terms() const { return terms_; }  ///< the terms as given
 

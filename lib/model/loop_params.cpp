@@ -17,7 +17,6 @@ using check::num;
 // Below this |denominator| of (2020:23) the corrected parameters blow up past any useful range.
 constexpr double kMinCorrectionDenominator = 1e-9;
 // Tilt and skew angles must stay clear of ±π/2, where tan θ diverges.
-constexpr double kMaxTiltRad = std::numbers::pi / 2 - 1e-6;
 
 }  // namespace
 

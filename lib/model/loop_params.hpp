@@ -30,6 +30,8 @@ struct LoopParams {
 
 /// Largest m, n and y_power accepted: beyond it the powers underflow to a square wave.
 inline constexpr int kMaxPower = 99;
+/// Largest |rotation_theta_rad|, |skew_theta_rad|, |skew_kappa_rad|: just short of π/2.
+inline constexpr double kMaxTiltRad = 1.5707963267948966 - 1e-6;
 
 /// Loop type by n (1995 Table I).
 enum class LoopType { kLeaf, kCrescent, kClassical };

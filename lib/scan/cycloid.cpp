@@ -26,7 +26,7 @@ Cycloid::Cycloid(const RasterMode& centre, double radius, std::uint32_t turns)
 Result<Cycloid> Cycloid::make(const RasterConfig& c, double radius) {
   const Result<RasterMode> centre = RasterMode::make(c);
   if (!centre) return centre.error();
-  if (!(radius > 0.0 && radius <= 1.0)) {
+  if (!(radius > 0.0 && radius <= kMaxRadius)) {
     return check::bad("cycloid_radius", radius, "0 < cycloid_radius ≤ 1 (frame units)");
   }
   const RasterTiming& t = centre->raster().timing();

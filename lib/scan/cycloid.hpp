@@ -25,6 +25,7 @@ class Cycloid {
   /// Validates the raster (fields "frame.…") and cycloid_radius (0 < ρ ≤ 1); at least 8
   /// samples a turn in the faster stroke.
   static Result<Cycloid> make(const RasterConfig& c, double radius);
+  static constexpr double kMaxRadius = 1.0;  ///< largest radius, frame units (smallest > 0)
 
   /// Fills min(u.size(), v.size(), tag.size()) samples from s on, advancing s; returns the
   /// count. A state of another generator restarts at the next frame.

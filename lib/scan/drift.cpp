@@ -14,8 +14,8 @@ using check::bad;
 using check::num;
 using check::within;
 
-constexpr double kMaxVelocity = 1e4;  // nm/s: 10 µm/s is no drift any more
-constexpr std::size_t kMaxKnots = 65536;
+constexpr double kMaxVelocity = UserDriftConfig::kMaxVelocityNmS;
+constexpr std::size_t kMaxKnots = UserDriftConfig::kMaxKnots;
 
 AxisNm sum(const AxisNm& a, const AxisNm& b) {
   return {a.x + b.x, a.y + b.y};
@@ -41,13 +41,16 @@ Result<UserDrift> UserDrift::make(const UserDriftConfig& c) {
   if (!within(c.velocity_nm_s.y, -kMaxVelocity, kMaxVelocity))
     return bad("velocity_nm_s.y", c.velocity_nm_s.y, "−1e4 … 1e4 nm/s");
   if (c.table.size() > kMaxKnots) {
-    return ParamError{
-        "table", std::to_string(c.table.size()) + " knots", "at most 65536 knots", {}};
+    return ParamError{"table",
+                      std::to_string(c.table.size()) + " knots",
+                      "at most " + std::to_string(kMaxKnots) + " knots",
+                      {}};
   }
   for (std::size_t i = 0; i < c.table.size(); ++i) {
     const DriftKnot& k = c.table[i];
     const std::string at = "table[" + std::to_string(i) + "]";
-    if (!within(k.t_s, 0.0, 1e9)) return bad(at + ".t_s", k.t_s, "0 … 1e9 s");
+    if (!within(k.t_s, 0.0, UserDriftConfig::kMaxTimeS))
+      return bad(at + ".t_s", k.t_s, "0 … 1e9 s");
     if (i > 0 && !(k.t_s > c.table[i - 1].t_s)) {
       return bad(at + ".t_s", k.t_s, "> " + num(c.table[i - 1].t_s) + " s",
                  "knot times must increase strictly");

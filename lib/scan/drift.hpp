@@ -24,6 +24,11 @@ struct UserDriftConfig {
   AxisNm velocity_nm_s{};          ///< drift velocity after the last knot (nm/s per axis)
   std::vector<DriftKnot> table{};  ///< knots with strictly increasing t_s ≥ 0; may be empty
 
+  // The bounds UserDrift::make() applies (their one home; the schemas document them).
+  static constexpr double kMaxVelocityNmS = 1e4;    ///< |velocity| per axis: 10 µm/s is no drift
+  static constexpr std::size_t kMaxKnots = 100000;  ///< most knots in the table
+  static constexpr double kMaxTimeS = 1e9;          ///< latest t_s (31 years)
+
   friend bool operator==(const UserDriftConfig&, const UserDriftConfig&) = default;
 };
 

@@ -14,7 +14,7 @@ using check::bad;
 using check::num;
 using check::within;
 
-constexpr int kMaxCount = 65536;
+constexpr int kMaxCount = RasterConfig::kMaxCount;
 constexpr double kMaxStretchSamples = 2147483647.0;
 
 ParamError bad_count(const char* field, int v) {
@@ -34,9 +34,10 @@ Result<FrameSpeed> check_frame_settings(const RasterConfig& c) {
   if (c.lines < 1 || c.lines > kMaxCount) return bad_count("lines", c.lines);
   if (!within(c.sample_rate_hz, 1.0, 1e9))
     return bad("sample_rate_hz", c.sample_rate_hz, "1 … 1e9 Hz");
-  if (!within(c.backward_speed_ratio, 0.01, 100.0))
+  if (!within(c.backward_speed_ratio, RasterConfig::kMinBackwardSpeedRatio,
+              RasterConfig::kMaxBackwardSpeedRatio))
     return bad("backward_speed_ratio", c.backward_speed_ratio, "0.01 … 100");
-  if (!within(c.overscan, 0.0, 1.0))
+  if (!within(c.overscan, 0.0, RasterConfig::kMaxOverscan))
     return bad("overscan", c.overscan, "0 … 1 (a fraction of the line length at each end)");
   FrameSpeed f;
   f.by_rate = c.line_rate_hz != 0.0;
@@ -46,13 +47,13 @@ Result<FrameSpeed> check_frame_settings(const RasterConfig& c) {
                "tip_speed_nm_s = " + num(c.tip_speed_nm_s));
   }
   if (f.by_rate) {
-    if (!within(c.line_rate_hz, 1e-6, 1e6))
+    if (!within(c.line_rate_hz, 1e-6, RasterConfig::kMaxLineRateHz))
       return bad("line_rate_hz", c.line_rate_hz, "1e-6 … 1e6 Hz");
     f.line_rate_hz = c.line_rate_hz;
     f.field = "line_rate_hz";
     f.value = c.line_rate_hz;
   } else {
-    if (!within(c.tip_speed_nm_s, 1e-6, 1e12))
+    if (!within(c.tip_speed_nm_s, 1e-6, RasterConfig::kMaxTipSpeedNmS))
       return bad("tip_speed_nm_s", c.tip_speed_nm_s, "1e-6 … 1e12 nm/s");
     if (!within(c.line_length_nm, 1e-6, 1e12)) {
       return bad("line_length_nm", c.line_length_nm, "1e-6 … 1e12 nm (with tip_speed_nm_s)");

@@ -32,7 +32,8 @@ Result<PointMove> PointMove::make(const PointMoveConfig& c) {
   if (!within(c.approach_rad, -kTwoPi, kTwoPi))
     return bad("approach_rad", c.approach_rad, "−2π … 2π rad");
   if (!within(c.approach_nm, 0.0, kMaxNm)) return bad("approach_nm", c.approach_nm, "0 … 1e9 nm");
-  if (!within(c.settle_s, 0.0, 1e6)) return bad("settle_s", c.settle_s, "0 … 1e6 s");
+  if (!within(c.settle_s, 0.0, PointMoveConfig::kMaxSettleS))
+    return bad("settle_s", c.settle_s, "0 … 3600 s");
   if (!within(c.sample_rate_hz, 1.0, 1e9))
     return bad("sample_rate_hz", c.sample_rate_hz, "1 … 1e9 Hz");
 

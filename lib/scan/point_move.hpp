@@ -23,6 +23,9 @@ struct PointMoveConfig {
   double approach_nm = 50.0;    ///< length of the final approach, ≥ 0 (0: straight move)
   double settle_s = 0.0;        ///< hold at the target after arrival, ≥ 0
   double sample_rate_hz = 1e5;  ///< output samples per second
+
+  static constexpr double kMaxSpeedNmS = 1e12;   ///< speed_nm_s, highest
+  static constexpr double kMaxSettleS = 3600.0;  ///< settle_s, longest: an hour of creep
 };
 
 /// A validated move: the path is a polyline (start → approach start → target) sampled at

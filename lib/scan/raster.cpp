@@ -14,7 +14,7 @@ namespace {
 using check::bad;
 using check::num;
 
-constexpr int kMaxCount = 65536;
+constexpr int kMaxCount = RasterConfig::kMaxCount;
 // Strokes longer than this many samples are a units error (and overflow the 32-bit counters).
 constexpr double kMaxStrokeSamples = 2147483647.0;
 

@@ -26,6 +26,14 @@ struct RasterConfig {
   double overscan = 0.0;  ///< stroke beyond each end of the image line, a fraction of its length
   int return_lines = 2;   ///< strokes of the slow-axis return at the frame end, ≥ 1
 
+  // The bounds check_frame_settings() applies (their one home; the schemas document them).
+  static constexpr int kMaxCount = 65536;  ///< most pixels_per_line, lines, return_lines
+  static constexpr double kMinBackwardSpeedRatio = 0.01;   ///< backward_speed_ratio, lowest
+  static constexpr double kMaxBackwardSpeedRatio = 100.0;  ///< backward_speed_ratio, highest
+  static constexpr double kMaxOverscan = 1.0;              ///< overscan, highest (lowest 0)
+  static constexpr double kMaxLineRateHz = 1e6;            ///< line_rate_hz, highest
+  static constexpr double kMaxTipSpeedNmS = 1e12;          ///< tip_speed_nm_s, highest
+
   friend bool operator==(const RasterConfig&, const RasterConfig&) = default;
 };
 

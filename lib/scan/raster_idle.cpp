@@ -14,7 +14,7 @@ Result<RasterIdle> RasterIdle::make(const RasterConfig& c, double idle_speed_rat
   const Result<FrameSpeed> fr = check_frame(c);
   if (!fr) return fr.error();
   const FrameSpeed& f = fr.value();
-  if (!check::within(idle_speed_ratio, 1.0, 100.0)) {
+  if (!check::within(idle_speed_ratio, kMinIdleSpeedRatio, kMaxIdleSpeedRatio)) {
     return check::bad("idle_speed_ratio", idle_speed_ratio, "1 … 100",
                       "the retrace runs at least as fast as the forward line");
   }

@@ -25,6 +25,8 @@ class RasterIdle {
  public:
   /// Validates the frame (fields "frame.…") and idle_speed_ratio (1 … 100).
   static Result<RasterIdle> make(const RasterConfig& c, double idle_speed_ratio);
+  static constexpr double kMinIdleSpeedRatio = 1.0;    ///< idle_speed_ratio, lowest
+  static constexpr double kMaxIdleSpeedRatio = 100.0;  ///< idle_speed_ratio, highest
 
   /// Fills min(u.size(), v.size(), tag.size()) samples from s on, advancing s; returns the
   /// count. Forward lines carry kForward, image samples kImage and their column; the retrace

@@ -15,8 +15,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kMinTurnSamples = 16.0;  // as the circle: a coarser polygon is no turn
-constexpr int kMaxTurns = 65536;
-constexpr int kNewtonSteps = 60;  // far more than the ~6 quadratic steps a root takes
+constexpr int kNewtonSteps = 60;          // far more than the ~6 quadratic steps a root takes
 
 }  // namespace
 

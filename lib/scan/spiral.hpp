@@ -29,6 +29,7 @@ class Spiral {
   /// Validates the frame (fields "frame.…") and spiral_turns (1 … 65536); at least
   /// max(pixels_per_line, 16) samples on the outer turn.
   static Result<Spiral> make(const RasterConfig& c, int turns, bool constant_linear_speed);
+  static constexpr int kMaxTurns = 65536;  ///< most turns (fewest 1)
 
   /// Fills min(u.size(), v.size(), tag.size()) samples from s on, advancing s; returns the
   /// count. The spiral's samples carry kForward and kImage, kLineStart at each turn's first

@@ -106,7 +106,7 @@ TEST(Methods, HardLimitIsNamedInTheError) {
   const json e = rig.error("limits.set", {{"x", {{"max_V", 400}}}});
   EXPECT_EQ(e.value("message", ""),
             "/x/max_V = 400 is invalid: allowed ≤ 300 V (the hard limit) "
-            "(limits.set may only narrow the configured limits)");
+            "(the limits may only narrow the configured hard limits)");
   EXPECT_EQ(e["data"]["field"], "/x/max_V");
 }
 

@@ -38,6 +38,32 @@ driver_options::Check read_relays(const nlohmann::json& piezo, RelayConfig* c) {
   return driver_options::read_numbers(j, "weights_nm", path, kMaxRelays, &c->weights_nm);
 }
 
+// "creep": a boolean (the default power law on or off) or {"enabled", "law": "power" | "log",
+// "gamma_per_decade", "exponent", "t0_s"}; the cross-field bounds are SimPiezo::make's.
+driver_options::Check read_creep(const nlohmann::json& piezo, CreepConfig* c) {
+  const std::string path = kPiezoPath + ".creep";
+  const nlohmann::json& j = member(piezo, "creep");
+  if (j.is_null()) return std::nullopt;
+  if (j.is_boolean()) return driver_options::read_bool(piezo, "creep", kPiezoPath, &c->enabled);
+  static constexpr const char* kKeys[] = {"enabled", "law", "gamma_per_decade", "exponent", "t0_s"};
+  if (auto e = driver_options::check_object(j, path, kKeys)) return e;
+  c->enabled = true;
+  if (auto e = driver_options::read_bool(j, "enabled", path, &c->enabled)) return e;
+  std::string law = c->law == CreepLaw::kLog ? "log" : "power";
+  if (auto e = driver_options::read_string(j, "law", path, &law)) return e;
+  if (law != "power" && law != "log") {
+    return ParamError{path + ".law", "\"" + law + "\"", "\"power\" or \"log\"", {}};
+  }
+  c->law = law == "log" ? CreepLaw::kLog : CreepLaw::kPower;
+  if (auto e =
+          driver_options::read_number(j, "gamma_per_decade", path, 0.0, 0.2, &c->gamma_per_decade))
+    return e;
+  if (auto e = driver_options::read_number(j, "exponent", path, kMinCreepExponent,
+                                           kMaxCreepExponent, &c->exponent))
+    return e;
+  return driver_options::read_number(j, "t0_s", path, 1e-4, 100.0, &c->t0_s);
+}
+
 }  // namespace
 
 SimDriver::SimDriver()
@@ -63,16 +89,16 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   const nlohmann::json& piezo = member(options, "piezo");
   static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics", "play", "relays"};
   if (auto e = driver_options::check_object(piezo, kPiezoPath, kPiezoKeys)) return e;
-  bool creep = false, drift = false, mechanics = true;
-  if (auto e = driver_options::read_bool(piezo, "creep", kPiezoPath, &creep)) return e;
+  bool drift = false, mechanics = true;
   if (auto e = driver_options::read_bool(piezo, "drift", kPiezoPath, &drift)) return e;
   if (auto e = driver_options::read_bool(piezo, "mechanics", kPiezoPath, &mechanics)) return e;
 
   PiezoConfig c;
+  c.creep.enabled = false;
+  if (auto e = read_creep(piezo, &c.creep)) return e;
   if (auto e = read_play(piezo, &c.play)) return e;
   if (auto e = read_relays(piezo, &c.relays)) return e;
   c.sample_rate_Hz = sample_rate_hz;
-  c.creep.enabled = creep;
   c.drift.enabled = drift;
   c.noise.enabled = false;  // sensor noise only: the true displacement is noise-free
   if (!mechanics) c.mechanics.order = 0;

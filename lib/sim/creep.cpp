@@ -1,4 +1,4 @@
-// creep.cpp: the log-spaced mode bank of the creep law and its recursion.
+// creep.cpp: the log-spaced mode banks of the power and logarithmic creep laws and their recursion.
 #include "sim/creep.hpp"
 
 #include <cmath>
@@ -57,12 +57,39 @@ void shape_slow_end(const CreepConfig& c, const std::array<double, kMaxSimCreepM
   }
 }
 
+// Power law (sim:C3): the spectrum τ^α sampled every Δln τ = ln 10/mpd, scaled by K·α/Γ(1−α)
+// and t0^{−α}. Modes beyond the horizon act on τ ≪ their time constants as τ/τ_j: their sum
+// w_last·Σ_{j≥1} r^j, r = 10^{(α−1)/mpd}, is lumped into the slowest mode.
+void power_weights(const CreepConfig& c, const std::array<double, kMaxSimCreepModes>& tau,
+                   int modes, std::array<double, kMaxSimCreepModes>& w) {
+  const double a = c.exponent, mpd = c.modes_per_decade;
+  const double k = c.gamma_per_decade / (a * std::log(10.0));
+  const double scale = k * a / std::tgamma(1.0 - a) * std::log(10.0) / mpd;
+  for (int i = 0; i < modes; ++i)
+    w[i] = scale * std::pow(tau[i] / c.t0_s, a);
+  const double r = std::pow(10.0, (a - 1.0) / mpd);
+  w[modes - 1] += w[modes - 1] * r / (1.0 - r);
+}
+
 }  // namespace
+
+double creep_law(const CreepConfig& c, double tau_s) {
+  if (c.law == CreepLaw::kLog) return 1.0 + c.gamma_per_decade * std::log10(tau_s / c.t0_s);
+  const double k = c.gamma_per_decade / (c.exponent * std::log(10.0));
+  return 1.0 + k * (std::pow(tau_s / c.t0_s, c.exponent) - 1.0);  // (sim:C1)
+}
 
 Result<CreepConfig> validate(const CreepConfig& c, const std::string& prefix) {
   if (!within(c.gamma_per_decade, 0.0, 0.2)) {
     return bad(prefix + "gamma_per_decade", c.gamma_per_decade,
                "0 … 0.2 per decade (typical PZT: 0.01 … 0.02)");
+  }
+  if (c.law != CreepLaw::kPower && c.law != CreepLaw::kLog) {
+    return bad(prefix + "law", static_cast<double>(c.law), "\"power\" or \"log\"");
+  }
+  if (c.law == CreepLaw::kPower && !within(c.exponent, kMinCreepExponent, kMaxCreepExponent)) {
+    return bad(prefix + "exponent", c.exponent,
+               check::num(kMinCreepExponent) + " … " + check::num(kMaxCreepExponent));
   }
   if (!within(c.t0_s, 1e-4, 100.0)) return bad(prefix + "t0_s", c.t0_s, "1e-4 … 100 s");
   if (!within(c.min_time_s, 1e-7, c.t0_s)) {
@@ -93,12 +120,16 @@ Result<Creep> Creep::make(const CreepConfig& c, double sample_rate_Hz) {
   k.modes_ = mode_count(c);
   const double dt = 1.0 / sample_rate_Hz;
   for (int i = 0; i < k.modes_; ++i) {
-    k.w_[i] = c.gamma_per_decade / c.modes_per_decade;
+    k.w_[i] = c.gamma_per_decade / c.modes_per_decade;  // (sim:C2); kPower overwrites below
     k.tau_[i] = c.min_time_s * std::pow(10.0, static_cast<double>(i) / c.modes_per_decade);
     // −expm1 keeps 1 − e^{−dt/τ} accurate when dt ≪ τ (slow modes at a high sample rate).
     k.alpha_[i] = -std::expm1(-dt / k.tau_[i]);
   }
-  shape_slow_end(c, k.tau_, k.modes_, k.w_);
+  if (c.law == CreepLaw::kLog) {
+    shape_slow_end(c, k.tau_, k.modes_, k.w_);
+  } else {
+    power_weights(c, k.tau_, k.modes_, k.w_);
+  }
   double anchor = 0.0, total = 0.0;
   for (int i = 0; i < k.modes_; ++i) {
     anchor += k.w_[i] * -std::expm1(-c.t0_s / k.tau_[i]);

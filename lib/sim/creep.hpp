@@ -1,4 +1,5 @@
-// creep.hpp: logarithmic creep of the piezo as a bounded bank of first-order modes.
+// creep.hpp: creep of the simulated piezo — a power law (default) or a logarithmic law, each a
+// bounded bank of first-order modes.
 #pragma once
 
 #include <array>
@@ -8,12 +9,24 @@
 
 namespace spmscan {
 
+/// The form of the creep law. The compensator's CreepModel (lib/hce/creep.hpp) is a logarithmic
+/// law: the sim's default is another form, so that an identification only approximates it.
+enum class CreepLaw {
+  kPower,  ///< S(τ) = 1 + K·((τ/t0)^α − 1), K = γ/(α·ln 10)   (sim:C1)
+  kLog,    ///< S(τ) = 1 + γ·log10(τ/t0)                        (sim:C2)
+};
+
 /// Parameters of creep: after a step Δh of the hysteretic displacement at t_i the displacement
-/// is Δh·(1 + γ·log10((t − t_i)/t0)), superposed over all past steps, for 3·min_time_s ≲ t − t_i
-/// ≤ horizon_s; before, the response is bounded (1 − C at t = t_i), after, it saturates.
+/// is Δh·S(t − t_i), superposed over all past steps, for 3·min_time_s ≲ t − t_i ≲ horizon_s/10
+/// (kPower) or ≤ horizon_s (kLog); before, the response is bounded, after, it saturates.
+/// γ is in both laws the growth of S per decade of time at τ = t0 (dS/dlog10 τ); under the
+/// power law the growth per decade itself grows as (τ/t0)^α: with the defaults 1.34 % per
+/// decade at 0.01 s, 1.5 % at 0.1 s, 2.1 % at 100 s.
 struct CreepConfig {
   bool enabled = true;              ///< false: the displacement is the hysteretic one, unchanged
-  double gamma_per_decade = 0.015;  ///< γ, relative growth per decade of time; 0 … 0.2
+  CreepLaw law = CreepLaw::kPower;  ///< the form of S(τ)
+  double gamma_per_decade = 0.015;  ///< γ, relative growth per decade at t0; 0 … 0.2
+  double exponent = 0.05;           ///< α of the power law (kPower only); 0.02 … 0.5
   double t0_s = 0.1;                ///< t0, where the step response equals the step; 1e-4 … 100 s
   double min_time_s = 1e-3;         ///< fastest mode; the law holds from ~3× it; ≤ t0_s
   double horizon_s = 1e4;           ///< slowest mode: beyond it creep saturates; 10·t0_s … 1e7 s
@@ -22,17 +35,26 @@ struct CreepConfig {
 
 /// Most modes a bank can hold.
 inline constexpr int kMaxSimCreepModes = 96;
+/// Bounds of the power-law exponent α: below 0.02 the law is a logarithm to 1e-3 of a step over
+/// the four decades a scan sees; above 0.5 a decade more than doubles the creep.
+inline constexpr double kMinCreepExponent = 0.02, kMaxCreepExponent = 0.5;
 
 /// Checks every field; the error names it as prefix + field (e.g. "creep.t0_s").
 Result<CreepConfig> validate(const CreepConfig& c, const std::string& prefix = {});
 
+/// The law's closed form S(τ) of c ((sim:C1) or (sim:C2)), what the bank approximates.
+double creep_law(const CreepConfig& c, double tau_s);
+
 /// y = (1 − C)·h + Σ_k w_k·z_k, where each z_k follows h through a first-order lag of time
 /// constant τ_k spaced evenly in log τ from min_time_s to horizon_s (exact zero-order-hold
-/// recursion). Equal weights w_k = γ/modes_per_decade make Σ w_k·(1 − e^{−τ/τ_k}) grow by γ
-/// per decade inside the bank (log-spaced exponentials sum to a log with a ripple of ~1e-5);
-/// the slow end is reshaped (creep.cpp) so that the law holds up to the horizon to 0.4 %, not
-/// only to two decades short of it. C = Σ w_k·(1 − e^{−t0/τ_k}) anchors the step
-/// response at 1 at t0. Fixed storage; step() never allocates or throws.
+/// recursion z += (1 − e^{−dt/τ_k})·(h − z)). C = Σ w_k·(1 − e^{−t0/τ_k}) anchors the step
+/// response at 1 at t0. The weights are the law's relaxation spectrum sampled at τ_k:
+/// - kPower: τ^α = α/Γ(1−α)·∫(1 − e^{−τ/s})·s^α d(ln s), so w_k = K·α/Γ(1−α)·(τ_k/t0)^α·Δln τ
+///   (a power-law spectrum, growing towards slow modes) (sim:C3); the modes a continued bank
+///   would have beyond the horizon are lumped into the slowest one;
+/// - kLog: equal weights w_k = γ/modes_per_decade, the slow end reshaped (creep.cpp) so that
+///   the law holds to 0.4 % up to the horizon.
+/// Fixed storage; step() never allocates or throws.
 class Creep {
  public:
   /// Validates the parameters and prepares the modes for the sample rate.

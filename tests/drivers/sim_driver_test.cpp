@@ -33,6 +33,31 @@ TEST(SimDriver, DefaultsAreCreepDriftAndNoiseOffMechanicsOn) {
   EXPECT_EQ(d.piezo_config().mechanics.order, 0);
 }
 
+// "creep" is a boolean (the default power law) or an object choosing the law and its constants.
+TEST(SimDriver, CreepObjectChoosesTheLawAndNamesBadFields) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", true}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().creep.law, CreepLaw::kPower);
+  const json log{{"law", "log"}, {"gamma_per_decade", 0.02}, {"t0_s", 0.5}};
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", log}}}}, kRate).ok());
+  EXPECT_TRUE(d.piezo_config().creep.enabled);
+  EXPECT_EQ(d.piezo_config().creep.law, CreepLaw::kLog);
+  EXPECT_EQ(d.piezo_config().creep.gamma_per_decade, 0.02);
+  EXPECT_EQ(d.piezo_config().creep.t0_s, 0.5);
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", {{"exponent", 0.1}}}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().creep.exponent, 0.1);
+  auto field = [&](const json& creep) {
+    const auto r = d.configure(json{{"piezo", {{"creep", creep}}}}, kRate);
+    return r.ok() ? std::string("ok") : r.error().field;
+  };
+  EXPECT_EQ(field({{"law", "stretched"}}), "driver.options.piezo.creep.law");
+  EXPECT_EQ(field({{"exponent", 0.9}}), "driver.options.piezo.creep.exponent");
+  EXPECT_EQ(field({{"gamma_per_decade", -1}}), "driver.options.piezo.creep.gamma_per_decade");
+  EXPECT_EQ(field({{"tau", 1}}), "driver.options.piezo.creep.tau");
+  EXPECT_EQ(field("yes"), "driver.options.piezo.creep");
+  EXPECT_EQ(d.piezo_config().creep.exponent, 0.1) << "a refused configuration changes nothing";
+}
+
 // Runs blocks through a recording sim driver and replays the record's volts through fresh
 // axes built from the same configuration, reset the same way.
 void check_record_is_the_physics(const json& piezo) {

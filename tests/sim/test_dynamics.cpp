@@ -13,9 +13,10 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// The bank's step response grows by γ per decade wherever the law is claimed to hold.
+// The logarithmic law (the old default, still a choice): the bank's step response grows by γ per
+// decade wherever the law is claimed to hold.
 TEST(SimCreep, StepResponseGrowsByGammaPerDecade) {
-  const CreepConfig c{.gamma_per_decade = 0.015};
+  const CreepConfig c{.law = CreepLaw::kLog, .gamma_per_decade = 0.015};
   const Creep k = Creep::make(c, 1e5).value();
   EXPECT_EQ(k.modes(), 22);  // 1e-3 … 1e4 s, three per decade
   EXPECT_NEAR(k.step_response(c.t0_s), 1.0, 1e-12) << "anchored at t0";
@@ -39,10 +40,12 @@ TEST(SimCreep, StepResponseGrowsByGammaPerDecade) {
 TEST(SimCreep, EveryBankDensityHoldsTheLawToTheHorizon) {
   for (int mpd = 1; mpd <= 8; ++mpd) {
     for (double horizon : {10.0, 1e4, 1e6}) {
-      const Creep k =
-          Creep::make({.gamma_per_decade = 0.01, .horizon_s = horizon, .modes_per_decade = mpd},
-                      1e5)
-              .value();
+      const Creep k = Creep::make({.law = CreepLaw::kLog,
+                                   .gamma_per_decade = 0.01,
+                                   .horizon_s = horizon,
+                                   .modes_per_decade = mpd},
+                                  1e5)
+                          .value();
       double worst = 0.0;
       for (double tau = 0.01; tau * 10.0 <= horizon * 1.0001; tau *= 1.1) {
         const double per_decade = k.step_response(10.0 * tau) - k.step_response(tau);

@@ -102,10 +102,12 @@ TEST(SimPiezo, CalibrationScalesTheCycle) {
   EXPECT_EQ(calibrate(PiezoConfig{}, 300.0, -1.0).error().field, "y_peak_nm");
 }
 
-// After a step of the drive the displacement grows by γ·Δh per decade over 1 … 100 s.
+// Under the logarithmic law, after a step of the drive the displacement grows by γ·Δh per
+// decade over 1 … 100 s (the default power law: test_creep_law.cpp).
 TEST(SimPiezo, CreepGrowsByGammaPerDecadeAfterAStep) {
   PiezoConfig c;
   c.sample_rate_Hz = 1e4;
+  c.creep.law = CreepLaw::kLog;
   c.creep.gamma_per_decade = 0.015;
   c.drift.enabled = false;
   c.noise.enabled = false;

@@ -23,6 +23,11 @@ Result<DriftConfig> validate(const DriftConfig& c, const std::string& prefix) {
 
 Result<NoiseConfig> validate(const NoiseConfig& c, const std::string& prefix) {
   if (!within(c.sigma_nm, 0.0, 1e6)) return bad(prefix + "sigma_nm", c.sigma_nm, "0 … 1e6 nm");
+  if (!(c.bandwidth_Hz == 0.0 || within(c.bandwidth_Hz, 0.1, 1e8))) {
+    return bad(prefix + "bandwidth_Hz", c.bandwidth_Hz, "0 (unlimited) or 0.1 … 1e8 Hz");
+  }
+  if (!within(c.offset_nm, -1e6, 1e6))
+    return bad(prefix + "offset_nm", c.offset_nm, "−1e6 … 1e6 nm");
   return c;
 }
 

@@ -20,11 +20,15 @@ struct DriftConfig {
   double thermal_tau_s = 300.0;  ///< its time constant; 1e-3 … 1e7 s
 };
 
-/// Additive Gaussian noise of the position sensor (the true position is noise-free).
+/// The position sensor of SimPiezo::sensor(): reading[k] = lowpass(true)[k] + offset + noise[k]
+/// (the true position is noise-free). The low-pass is first order, exact for a held input:
+/// s[k] = s[k−1] + (1 − e^{−2π·f_c/f_s})·(true[k] − s[k−1]) (bandwidth_Hz = 0: none).
 struct NoiseConfig {
-  bool enabled = true;     ///< false: the sensor reads the true position
-  double sigma_nm = 0.05;  ///< standard deviation; 0 … 1e6 nm
-  std::uint64_t seed = 1;  ///< the sequence is a pure function of (seed, sample index)
+  bool enabled = true;      ///< false: the sensor reads the true position (no noise, offset, lag)
+  double sigma_nm = 0.05;   ///< standard deviation of additive Gaussian noise; 0 … 1e6 nm
+  std::uint64_t seed = 1;   ///< the sequence is a pure function of (seed, sample index)
+  double bandwidth_Hz = 0;  ///< −3 dB frequency; 0 (unlimited) or 0.1 … 1e8 Hz
+  double offset_nm = 0;     ///< added to every reading; −1e6 … 1e6 nm
 };
 
 /// Checks every field; the error names it as prefix + field (e.g. "drift.thermal_tau_s").

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "model/param_check.hpp"
 
@@ -26,6 +27,7 @@ Result<PiezoConfig> validate(const PiezoConfig& c) {
   }
   if (auto r = validate(c.mechanics, "mechanics."); !r) return r.error();
   if (auto r = validate(c.drift, "drift."); !r) return r.error();
+  if (auto r = validate(c.self_heating, "self_heating."); !r) return r.error();
   if (auto r = validate(c.noise, "noise."); !r) return r.error();
   return c;
 }
@@ -71,45 +73,68 @@ Result<SimPiezo> SimPiezo::make(const PiezoConfig& c) {
   if (!k) return k.error();
   auto m = Mechanics::make(c.mechanics, c.sample_rate_Hz);
   if (!m) return m.error();
+  // The linear gain between the saturation points: the reversible part of the loss (sh:1).
+  Preisach& pr = p.value();
+  PlayBank& pb = b.value();
+  RelayBank& rb = q.value();
+  auto at = [&](int side) {
+    pr.reset(side);
+    pb.reset(side);
+    rb.reset(side);
+    return pr.output() + pb.output() + rb.output();
+  };
+  const double gain = (at(1) - at(-1)) / (2.0 * c.hysteresis.v_sat_V);
+  auto h = SelfHeating::make(c.self_heating, c.sample_rate_Hz, gain);
+  if (!h) return h.error();
   SimPiezo s(c, std::move(p.value()), std::move(b.value()), std::move(q.value()), k.value(),
-             m.value());
+             m.value(), h.value());
   s.reset(-1);
   return s;
 }
 
-SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, PlayBank b, RelayBank r, Creep k, Mechanics m)
+SimPiezo::SimPiezo(const PiezoConfig& c, Preisach p, PlayBank b, RelayBank r, Creep k, Mechanics m,
+                   SelfHeating h)
     : cfg_(c),
       preisach_(std::move(p)),
       play_(std::move(b)),
       relays_(std::move(r)),
       creep_(k),
       mech_(m),
+      heating_(h),
       drift_(c.drift, c.sample_rate_Hz),
       normal_(c.noise.seed),
       dt_(1.0 / c.sample_rate_Hz),
-      sigma_(c.noise.enabled ? c.noise.sigma_nm : 0.0) {}
+      sigma_(c.noise.enabled ? c.noise.sigma_nm : 0.0),
+      lag_(c.noise.enabled && c.noise.bandwidth_Hz > 0.0
+               ? -std::expm1(-2.0 * std::numbers::pi * c.noise.bandwidth_Hz / c.sample_rate_Hz)
+               : 1.0),
+      offset_(c.noise.enabled ? c.noise.offset_nm : 0.0) {}
+
+// At rest at hysteretic displacement h reached at `volts`: creep, mechanics, heat and sensor.
+void SimPiezo::settle(double volts, double h) {
+  hysteretic_ = h;
+  creep_.reset(h);
+  mech_.reset(creep_.static_gain() * h);
+  heating_.reset(volts, h);
+  true_ = mech_.position();
+  sensed_ = true_;
+}
 
 void SimPiezo::reset(int at) {
   preisach_.reset(at);
   play_.reset(at);
   relays_.reset(at);
   const double h = preisach_.output() + play_.output() + relays_.output();
-  hysteretic_ = h;
-  creep_.reset(h);
-  mech_.reset(creep_.static_gain() * h);
+  settle(at * cfg_.hysteresis.v_sat_V, h);
   drift_.reset();
   samples_ = 0;
-  true_ = mech_.position();
 }
 
 void SimPiezo::reset_at(double volts) {
   reset(0);
   if (volts == 0.0) return;
   const double h = preisach_.step(volts) + play_.step(volts) + relays_.step(volts);
-  hysteretic_ = h;
-  creep_.reset(h);
-  mech_.reset(creep_.static_gain() * h);
-  true_ = mech_.position();
+  settle(volts, h);
 }
 
 double SimPiezo::step(double volts) {
@@ -117,13 +142,14 @@ double SimPiezo::step(double volts) {
   hysteretic_ = h;
   const double crept = creep_.step(h);
   const double x = mech_.step(crept);
-  true_ = x + drift_.step();
+  true_ = x + drift_.step() + heating_.step(volts, h);
+  sensed_ = lag_ == 1.0 ? true_ : sensed_ + lag_ * (true_ - sensed_);
   ++samples_;
   return true_;
 }
 
 double SimPiezo::sensor() const {
-  return samples_ == 0 ? true_ : true_ + noise(samples_ - 1);
+  return sensed_ + offset_ + (samples_ == 0 ? 0.0 : noise(samples_ - 1));
 }
 
 std::size_t SimPiezo::step_block(std::span<const double> volts, std::span<double> true_nm,
@@ -132,7 +158,7 @@ std::size_t SimPiezo::step_block(std::span<const double> volts, std::span<double
   if (!sensor_nm.empty()) n = std::min(n, sensor_nm.size());
   for (std::size_t i = 0; i < n; ++i) {
     true_nm[i] = step(volts[i]);
-    if (!sensor_nm.empty()) sensor_nm[i] = true_ + noise(samples_ - 1);
+    if (!sensor_nm.empty()) sensor_nm[i] = sensor();
   }
   return n;
 }

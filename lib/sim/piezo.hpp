@@ -12,6 +12,7 @@
 #include "sim/play.hpp"
 #include "sim/preisach.hpp"
 #include "sim/relay_bank.hpp"
+#include "sim/self_heating.hpp"
 
 namespace spmscan {
 
@@ -26,10 +27,11 @@ struct PiezoConfig {
   PreisachConfig hysteresis{};    ///< the rate-independent part: Preisach relays + linear term
   PlayConfig play{};              ///< Prandtl–Ishlinskii play bank, thresholds within ±v_sat_V
   RelayConfig relays{};           ///< discrete non-ideal relays, thresholds within ±v_sat_V
-  CreepConfig creep{};            ///< logarithmic creep of the hysteretic displacement
+  CreepConfig creep{};            ///< creep of the hysteretic displacement (power law)
   MechanicsConfig mechanics{};    ///< mechanical response (order 0 switches it off)
   DriftConfig drift{};            ///< thermal drift of the true position
-  NoiseConfig noise{};            ///< additive Gaussian noise of the sensor reading
+  SelfHeatingConfig self_heating{};  ///< hysteresis loss → tube and housing → expansion (off)
+  NoiseConfig noise{};               ///< the sensor: noise, bandwidth and offset of its reading
 };
 
 /// Checks every field; the error names the first bad one by its path.
@@ -43,11 +45,12 @@ Result<PiezoConfig> validate(const PiezoConfig& c);
 Result<PiezoConfig> calibrate(const PiezoConfig& c, double v_peak_V, double y_peak_nm);
 
 /// One scanner axis: drive → Preisach hysteresis (+ linear part) + play bank + relay bank →
-/// creep → mechanics → + drift = true displacement; + noise = sensor reading. This is a
-/// different physical model from the Lapshin loop the compensator inverts: its minor loops are
-/// congruent (Preisach and Prandtl–Ishlinskii alike), not scaled, and its creep bank is its
-/// own. All memory is allocated in make(); step() and step_block() never allocate and never
-/// throw.
+/// creep → mechanics → + drift + self-heating expansion = true displacement; → low-pass +
+/// offset + noise = sensor reading. This is a different physical model from the Lapshin loop
+/// the compensator inverts: its minor loops are congruent (Preisach and Prandtl–Ishlinskii
+/// alike), not scaled, its creep a power law (the compensator's a logarithm), and its heat
+/// comes from the loop it traverses into a two-node network (the compensator's: one node). All
+/// memory is allocated in make(); step() and step_block() never allocate and never throw.
 class SimPiezo {
  public:
   /// Validates c (the error names the field) and builds the axis at rest after reset(−1).
@@ -74,7 +77,8 @@ class SimPiezo {
                          std::span<double> sensor_nm = {});
 
   double true_displacement() const { return true_; }  ///< true displacement of the last step, nm
-  /// Sensor reading of the last step: the true displacement plus its noise sample, nm.
+  /// Sensor reading of the last step: the true displacement through the sensor's low-pass,
+  /// plus its offset and noise sample, nm.
   double sensor() const;
   /// Displacement of the rate-independent part alone (Preisach + linear + play + relays), nm.
   double hysteretic_displacement() const { return hysteretic_; }
@@ -84,10 +88,13 @@ class SimPiezo {
   const PlayBank& play() const { return play_; }            ///< the play (backlash) bank
   const RelayBank& relays() const { return relays_; }       ///< the relay bank
   const Creep& creep() const { return creep_; }             ///< the creep bank
+  const SelfHeating& heating() const { return heating_; }   ///< the self-heating network
   const PiezoConfig& config() const { return cfg_; }        ///< the configuration as given
 
  private:
-  SimPiezo(const PiezoConfig& c, Preisach p, PlayBank b, RelayBank r, Creep k, Mechanics m);
+  SimPiezo(const PiezoConfig& c, Preisach p, PlayBank b, RelayBank r, Creep k, Mechanics m,
+           SelfHeating h);
+  void settle(double volts, double h);
   double noise(std::uint64_t index) const { return sigma_ == 0.0 ? 0.0 : sigma_ * normal_(index); }
 
   PiezoConfig cfg_;
@@ -96,9 +103,11 @@ class SimPiezo {
   RelayBank relays_;
   Creep creep_;
   Mechanics mech_;
+  SelfHeating heating_;
   Drift drift_;
   CounterNormal normal_;
   double dt_ = 0.0, sigma_ = 0.0, true_ = 0.0, hysteretic_ = 0.0;
+  double lag_ = 1.0, offset_ = 0.0, sensed_ = 0.0;  // sensor low-pass coefficient, offset, state
   std::uint64_t samples_ = 0;
 };
 

@@ -1,14 +1,20 @@
 // bench_accuracy.cpp: compensation accuracy on the simulated piezo, and the fitter on real data.
 // Prints one JSON object per figure: the compensated value beside its baseline of the same run.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "family/family.hpp"
+#include "fit/family_fit.hpp"
 #include "fit/fit.hpp"
 #include "fit/minor_split.hpp"
 #include "hce/axis.hpp"
@@ -44,186 +50,325 @@ T must(Result<T> r, const char* what) {
   return std::move(r.value());
 }
 
-// The simulated axis: every effect on ("full") or the rate-independent physics only.
-PiezoConfig sim_config(bool full, std::uint64_t seed) {
+// The physics of a bench case: the rate-independent hysteresis with the sim's default sensor
+// noise and mechanics (as before #12), every effect, or a play-dominated scanner.
+enum class Physics { kHysteresis, kAllEffects, kPlay };
+
+// A Prandtl–Ishlinskii play bank five times the Preisach part (tests/e2e/test_backlash_scan.cpp),
+// the whole scaled back to the default ±300 V → ±955 nm: a backlash-dominated scanner.
+PlayConfig play_bank() {
+  const double s = 5.0, k = 4.0 / 3.0;
+  return {{0.0, 65.0, 80.0, 95.0, 245.0, 260.0, 275.0},
+          {s, s * k, s * k, s * k, -s * k, -s * k, -s * k}};
+}
+
+// The simulated axis `axis` (0 = x, 1 = y) of a case; seed picks its sensor noise.
+PiezoConfig sim_config(Physics physics, int axis, std::uint64_t seed) {
   PiezoConfig c;
   c.sample_rate_Hz = kRate;
   c.noise.seed = seed;
-  c.creep.enabled = full;
-  c.drift.enabled = full;
+  const bool all = physics == Physics::kAllEffects;
+  c.creep.enabled = all;  // the sim's power law, 1.5 %/decade at t0 = 0.1 s
+  c.drift.enabled = all;  // 0.05 nm/s
+  c.self_heating.enabled = all;
+  if (axis == 1) {  // the other side of the tube: expands the other way
+    c.self_heating.tube_nm_per_K = -c.self_heating.tube_nm_per_K;
+    c.self_heating.housing_nm_per_K = -c.self_heating.housing_nm_per_K;
+  }
+  if (all) {
+    c.noise.bandwidth_Hz = 3e3;  // a capacitive sensor's front end
+    c.noise.offset_nm = 1.0;
+  }
+  if (physics == Physics::kPlay) {
+    c.creep.enabled = false;
+    c.drift.enabled = false;
+    c.play = play_bank();
+    c = must(calibrate(c, 300.0, 955.0), "play-dominated scanner");
+  }
   return c;
 }
 
-struct Identified {
-  FitResult fit;        // the limit cycle
-  MinorSplitFit split;  // the minor-loop split exponent
+// What the controller records while it drives an identification sequence: the drive it sent
+// and the sensor's reading, sample by sample (every 4th sample of a 10 kHz stream).
+struct SensorRecord {
+  std::vector<double> volts, sensor_nm;
+};
+struct IdentificationRecords {
+  SensorRecord major;  // 1 Hz ±300 V sine, the last two of four cycles
+  SensorRecord minor;  // from the bottom of it, ±100 V loops about −100 V
 };
 
-// Identification as a user would do it with a capacitive sensor: a 1 Hz ±300 V sine, two cycles
-// recorded after two settling ones, fitted; then, from the bottom of the last cycle, ±100 V
-// loops about −100 V, replayed through the HCE to find the split exponent p.
-Identified identify(SimPiezo sim) {
-  std::vector<double> v, y, mv, my;
+// Drives the identification sequences through `sim` and keeps only what its sensor reads.
+IdentificationRecords record_identification(SimPiezo sim) {
+  IdentificationRecords r;
   const int per_cycle = static_cast<int>(kRate);
   for (int i = 0; i < 4 * per_cycle; ++i) {
     const double volts = 300.0 * std::sin(2.0 * M_PI * i / per_cycle - M_PI / 2);
     sim.step(volts);
     if (i >= 2 * per_cycle && i % 4 == 0) {
-      v.push_back(volts);
-      y.push_back(sim.sensor());
+      r.major.volts.push_back(volts);
+      r.major.sensor_nm.push_back(sim.sensor());
     }
   }
-  Identified id{must(fit_loop(v, y, {}), "fit of the simulated major loop"), {}};
   for (int i = 0; i < 3 * per_cycle + per_cycle / 2; ++i) {
     const double volts = i < per_cycle / 2
                              ? -300.0 + 100.0 * i / (per_cycle / 2)
                              : -100.0 + 100.0 * std::sin(2.0 * M_PI * i / per_cycle - M_PI / 2);
     sim.step(volts);
     if (i % 4 == 0) {
-      mv.push_back(volts);
-      my.push_back(sim.sensor());
+      r.minor.volts.push_back(volts);
+      r.minor.sensor_nm.push_back(sim.sensor());
     }
   }
-  id.split = must(fit_minor_split_exponent(id.fit.params, mv, my), "split exponent");
+  return r;
+}
+
+// The user's choice of model to identify (never the sim's parameters).
+struct IdentifyOptions {
+  bool backlash = false;  // a "backlash_gain" loop with congruent minor loops, else Lapshin's
+  bool creep = false;     // compensate creep with the default CreepModel (not yet identified)
+};
+
+// An axis's identified model: the limit cycle (in units drive/x_scale, displacement/y_scale),
+// its minor-loop law, and creep.
+struct Identified {
+  std::shared_ptr<const FamilyCurve> family;  // the backlash_gain loop, or null
+  FitResult fit;                              // Lapshin's loop (family null)
+  MinorSplitFit split{1.0, 0.0, 0.0};         // p of the scaled law (Lapshin)
+  HceOptions hce;
+  double x_scale = 1.0, y_scale = 1.0;
+  std::optional<CreepParams> creep;
+};
+
+// The identification from sensor records only: today fit_loop + fit_minor_split_exponent and
+// the default CreepModel (or fit_family's backlash_gain with the congruent law); the place
+// where lib/calib's pipeline (creep) and the identified minor-loop law plug in.
+Identified identify(const IdentificationRecords& r, const IdentifyOptions& o) {
+  Identified id;
+  if (o.creep) id.creep = CreepParams{.sample_rate_hz = kRate};
+  if (o.backlash) {
+    const double ys = *std::max_element(r.major.sensor_nm.begin(), r.major.sensor_nm.end());
+    std::vector<double> xn, yn;
+    for (std::size_t i = 0; i < r.major.volts.size(); ++i) {
+      xn.push_back(r.major.volts[i] / 300.0);
+      yn.push_back(r.major.sensor_nm[i] / ys);
+    }
+    const FamilyFitResult f = must(fit_family(xn, yn, FamilyFitOptions{}), "fit of the play loop");
+    id.family = must(make_family(f.spec), "backlash_gain loop");
+    id.fit.errors = f.errors;
+    id.x_scale = 300.0;
+    id.y_scale = ys;
+    id.hce.minor_loops = MinorLoopLaw::kCongruent;
+    return id;
+  }
+  id.fit = must(fit_loop(r.major.volts, r.major.sensor_nm, {}), "fit of the simulated major loop");
+  id.split = must(fit_minor_split_exponent(id.fit.params, r.minor.volts, r.minor.sensor_nm),
+                  "split exponent");
+  id.hce.minor_split_exponent = id.split.exponent;
   return id;
 }
 
-struct Residual {
-  double rms_percent = 0, max_percent = 0;
+// One axis's drive: the HCE of the identified model (with its creep feed-forward), or the
+// uncompensated linear drive through the identified saturation points.
+class AxisDrive {
+ public:
+  AxisDrive(const Identified& id, const HceOptions& opt)
+      : id_(id),
+        hce_(id.family ? must(HceAxis::make(*id.family, opt), "hce")
+                       : must(HceAxis::make(must(Loop::make(id.fit.params), "loop"), opt), "hce")) {
+    if (id.creep) creep_ = must(CreepModel::make(*id.creep), "creep");
+  }
+  double lo_nm() const { return id_.y_scale * hce_.y_min(); }
+  double lo_V() const { return id_.x_scale * hce_.inverse().saturation_drive(-1); }
+  double hi_nm() const { return id_.y_scale * hce_.y_max(); }
+  double hi_V() const { return id_.x_scale * hce_.inverse().saturation_drive(1); }
+  void reset_memory() { hce_.reset(-1); }  // at the lower saturation point
+  void reset_creep() {
+    if (creep_) creep_->reset(0.0);
+  }
+  void creep_step(double y_nm) {
+    if (creep_) creep_->step(y_nm);
+  }
+  double compensated(double y_nm) {
+    const double h = creep_ ? creep_->compensate(y_nm) : y_nm;
+    return id_.x_scale * hce_.drive(h / id_.y_scale);
+  }
+  double linear(double y_nm) const {
+    return lo_V() + (y_nm - lo_nm()) * (hi_V() - lo_V()) / (hi_nm() - lo_nm());
+  }
+
+ private:
+  const Identified& id_;
+  HceAxis hce_;
+  std::optional<CreepModel> creep_;
 };
 
-// Renders two frames of the window through the compensator (or a linear drive) into the two
-// simulated axes and measures true − intended on the image samples of the second frame.
-Residual scan(const WindowConfig& wc, const FitResult& fx, const FitResult& fy, bool compensate,
-              bool full, double p) {
-  SimPiezo px = must(SimPiezo::make(sim_config(full, 11)), "sim x");
-  SimPiezo py = must(SimPiezo::make(sim_config(full, 12)), "sim y");
-  px.reset(0);
-  py.reset(0);
-  const Loop lx = must(Loop::make(fx.params), "loop x"), ly = must(Loop::make(fy.params), "loop y");
-  const HceOptions opt{.minor_split_exponent = p};
-  HceAxis hx = must(HceAxis::make(lx, opt), "hce x"), hy = must(HceAxis::make(ly, opt), "hce y");
-  CreepModel cx = must(CreepModel::make({.sample_rate_hz = kRate}), "creep x");
-  CreepModel cy = cx;
-  const Window win = must(Window::make(wc), "window");
-  const Raster raster = must(Raster::make({.pixels_per_line = 128,
-                                           .lines = 64,
-                                           .line_rate_hz = 2.0,
-                                           .sample_rate_hz = kRate,
-                                           .overscan = 0.05}),
-                             "raster");
-  auto linear = [](const LoopParams& p, double y) { return p.x0 + (y - p.y0) * p.bx / p.by; };
-  auto drive = [&](double tx, double ty) {
-    if (!compensate) {
-      px.step(linear(fx.params, tx));
-      py.step(linear(fy.params, ty));
-      return;
-    }
-    const double hxv = full ? cx.compensate(tx) : tx;
-    const double hyv = full ? cy.compensate(ty) : ty;
-    px.step(hx.drive(hxv));
-    py.step(hy.drive(hyv));
-  };
+struct Residual {
+  double rms_percent = 0, max_percent = 0;
+  double mean_x_nm = 0, mean_y_nm = 0;  // the constant part of true − intended over the frame
+};
 
-  // Compulsory correction: both axes to their lower saturation point, held, memory re-initialized
-  // there; then an approach along the ascending branches to the first sample of the frame.
-  // The creep model runs through the correction too, fed with the displacement it causes
-  // (roughly proportional to the drive on the way out), so the creep it starts is pending.
-  const double sat_x = hx.inverse().saturation_drive(-1), sat_y = hy.inverse().saturation_drive(-1);
-  cx.reset(0.0);
-  cy.reset(0.0);
+Raster bench_raster() {
+  return must(Raster::make({.pixels_per_line = 128,
+                            .lines = 64,
+                            .line_rate_hz = 2.0,
+                            .sample_rate_hz = kRate,
+                            .overscan = 0.05}),
+              "raster");
+}
+
+// Compulsory correction: both axes to their lower saturation point, held, memory re-initialized
+// there (the creep model fed with the displacement the move causes, so its creep is pending);
+// then an approach along the ascending branches to the first sample of the frame.
+void correct_and_approach(SimPiezo& px, SimPiezo& py, AxisDrive& dx, AxisDrive& dy,
+                          const AxisNm& first, const std::function<void(double, double)>& drive) {
+  dx.reset_creep();
+  dy.reset_creep();
   for (int i = 0; i < static_cast<int>(0.5 * kRate); ++i) {
     const double k = std::min(1.0, i / (0.2 * kRate));
-    px.step(k * sat_x);
-    py.step(k * sat_y);
-    cx.step(k * hx.y_min());
-    cy.step(k * hy.y_min());
+    px.step(k * dx.lo_V());
+    py.step(k * dy.lo_V());
+    dx.creep_step(k * dx.lo_nm());
+    dy.creep_step(k * dy.lo_nm());
   }
-  hx.reset(-1);
-  hy.reset(-1);
+  dx.reset_memory();  // creep keeps what the move started
+  dy.reset_memory();
+  const int approach = static_cast<int>(0.5 * kRate);
+  for (int i = 1; i <= approach; ++i) {
+    const double k = static_cast<double>(i) / approach;
+    drive(dx.lo_nm() + k * (first.x - dx.lo_nm()), dy.lo_nm() + k * (first.y - dy.lo_nm()));
+  }
+}
+
+// Renders `frames` consecutive frames of the window through the compensator (or the linear
+// drive) into two fresh simulated axes and measures true − intended on each frame's image
+// samples, in % of the window's size_x_nm.
+std::vector<Residual> scan(const WindowConfig& wc, Physics physics, const Identified& ix,
+                           const Identified& iy, bool compensate, double p, int frames) {
+  SimPiezo px = must(SimPiezo::make(sim_config(physics, 0, 11)), "sim x");
+  SimPiezo py = must(SimPiezo::make(sim_config(physics, 1, 12)), "sim y");
+  px.reset(0);
+  py.reset(0);
+  HceOptions ox = ix.hce, oy = iy.hce;
+  if (!ix.family) ox.minor_split_exponent = oy.minor_split_exponent = p;
+  AxisDrive dx(ix, ox), dy(iy, oy);
+  const Window win = must(Window::make(wc), "window");
+  const Raster raster = bench_raster();
+  auto drive = [&](double tx, double ty) {
+    px.step(compensate ? dx.compensated(tx) : dx.linear(tx));
+    py.step(compensate ? dy.compensated(ty) : dy.linear(ty));
+  };
   RasterState st;
   double u0, v0;
   RasterTag t0;
   RasterState peek = st;
   raster.fill(peek, {&u0, 1}, {&v0, 1}, {&t0, 1});
-  const AxisNm first = win.at(u0, v0);
-  const int approach = static_cast<int>(0.5 * kRate);
-  for (int i = 1; i <= approach; ++i) {
-    const double k = static_cast<double>(i) / approach;
-    drive(hx.y_min() + k * (first.x - hx.y_min()), hy.y_min() + k * (first.y - hy.y_min()));
-  }
+  correct_and_approach(px, py, dx, dy, win.at(u0, v0), drive);
 
   const std::size_t frame = raster.timing().frame_samples;
   std::vector<double> u(frame), v(frame);
   std::vector<RasterTag> tag(frame);
-  double sum2 = 0, worst = 0;
-  std::size_t count = 0;
-  for (int f = 0; f < 2; ++f) {
+  std::vector<Residual> out;
+  for (int f = 0; f < frames; ++f) {
+    double sum2 = 0, worst = 0, sx = 0, sy = 0;
+    std::size_t count = 0;
     raster.fill(st, u, v, tag);
     for (std::size_t i = 0; i < frame; ++i) {
       const AxisNm target = win.at(u[i], v[i]);
       drive(target.x, target.y);
-      if (f == 1 && (tag[i].flags & RasterFlag::kImage)) {
+      if (tag[i].flags & RasterFlag::kImage) {
         const double ex = px.true_displacement() - target.x;
         const double ey = py.true_displacement() - target.y;
-        const double e2 = ex * ex + ey * ey;
-        sum2 += e2;
-        worst = std::max(worst, std::sqrt(e2));
+        sum2 += ex * ex + ey * ey;
+        sx += ex;
+        sy += ey;
+        worst = std::max(worst, std::sqrt(ex * ex + ey * ey));
         ++count;
       }
     }
+    const double n = static_cast<double>(count);
+    out.push_back(
+        {100.0 * std::sqrt(sum2 / n) / wc.size_x_nm, 100.0 * worst / wc.size_x_nm, sx / n, sy / n});
   }
-  const double span = wc.size_x_nm;
-  return {100.0 * std::sqrt(sum2 / count) / span, 100.0 * worst / span};
+  return out;
 }
 
-void compensation_figures(bool full) {
-  const std::string tag = full ? "sim_all_effects" : "sim_hysteresis";
-  const Identified ix = identify(must(SimPiezo::make(sim_config(full, 1)), "sim"));
-  const Identified iy = identify(must(SimPiezo::make(sim_config(full, 2)), "sim"));
-  const FitResult &fx = ix.fit, &fy = iy.fit;
-  const double p = 0.5 * (ix.split.exponent + iy.split.exponent);
-  report(tag + "_identified_mean_rel_error", fx.errors.mean_rel_percent, "%",
-         fy.errors.mean_rel_percent, "same, y axis",
-         {{"params_x", nlohmann::json{{"a", fx.params.a},
-                                      {"bx", fx.params.bx},
-                                      {"by", fx.params.by},
-                                      {"m", fx.m},
-                                      {"n", fx.n}}}});
-  report(tag + "_minor_split_exponent", p, "", 1.0, "the 1995 rule",
-         {{"rms_drive_V", ix.split.rms_drive}, {"rms_drive_1995_rule_V", ix.split.rms_drive_p1}});
-  const double full_span = 2.0 * std::min(fx.params.by, fy.params.by);
-  const double cx = fx.params.y0, cy = fy.params.y0;
-  struct Case {
-    const char* name;
-    WindowConfig w;
-  } cases[] = {
-      {"full_range",
-       {.size_x_nm = 0.9 * full_span,
-        .size_y_nm = 0.9 * full_span,
-        .centre_x_nm = cx,
-        .centre_y_nm = cy}},
-      {"window25_offset30",
-       {.size_x_nm = 0.25 * full_span,
-        .size_y_nm = 0.25 * full_span,
-        .centre_x_nm = cx + 0.3 * full_span,
-        .centre_y_nm = cy + 0.3 * full_span}},
-      {"window25_offset30_rot30",
-       {.size_x_nm = 0.25 * full_span,
-        .size_y_nm = 0.25 * full_span,
-        .centre_x_nm = cx + 0.3 * full_span,
-        .centre_y_nm = cy + 0.3 * full_span,
-        .rotation_rad = M_PI / 6}},
+// The cases of #12's Targets, fixed in nanometres on the default scanner (±300 V → ±955 nm).
+struct Case {
+  const char* name;
+  WindowConfig w;
+};
+const Case kCases[] = {
+    {"full_range", {.size_x_nm = 1720, .size_y_nm = 1720, .centre_x_nm = 0, .centre_y_nm = 0}},
+    {"window25_offset30",
+     {.size_x_nm = 477, .size_y_nm = 477, .centre_x_nm = 572, .centre_y_nm = 572}},
+    {"window25_offset30_rot30",
+     {.size_x_nm = 477,
+      .size_y_nm = 477,
+      .centre_x_nm = 572,
+      .centre_y_nm = 572,
+      .rotation_rad = M_PI / 6}},
+};
+constexpr int kFrames = 10;
+
+void identification_figures(const std::string& tag, const Identified& ix, const Identified& iy,
+                            double p) {
+  nlohmann::json params = nlohmann::json::object();
+  if (!ix.family) {
+    params = {{"a", ix.fit.params.a},
+              {"bx", ix.fit.params.bx},
+              {"by", ix.fit.params.by},
+              {"m", ix.fit.m},
+              {"n", ix.fit.n}};
+  }
+  report(tag + "_identified_mean_rel_error", ix.fit.errors.mean_rel_percent, "%",
+         iy.fit.errors.mean_rel_percent, "same, y axis", {{"params_x", params}});
+  if (!ix.family) {
+    report(tag + "_minor_split_exponent", p, "", 1.0, "the 1995 rule",
+           {{"rms_drive_V", ix.split.rms_drive}, {"rms_drive_1995_rule_V", ix.split.rms_drive_p1}});
+  }
+}
+
+void compensation_figures(Physics physics) {
+  const std::string tag = physics == Physics::kHysteresis   ? "sim_hysteresis"
+                          : physics == Physics::kAllEffects ? "sim_all_effects"
+                                                            : "sim_play";
+  const IdentifyOptions o{.backlash = physics == Physics::kPlay,
+                          .creep = physics == Physics::kAllEffects};
+  auto sim = [&](int axis, std::uint64_t seed) {
+    return must(SimPiezo::make(sim_config(physics, axis, seed)), "sim");
   };
+  const Identified ix = identify(record_identification(sim(0, 1)), o);
+  const Identified iy = identify(record_identification(sim(1, 2)), o);
+  const double p = 0.5 * (ix.split.exponent + iy.split.exponent);
+  identification_figures(tag, ix, iy, p);
   const std::string linear = "uncompensated (linear drive through the saturation points)";
-  for (const Case& c : cases) {
-    const Residual comp = scan(c.w, fx, fy, true, full, p);
-    const Residual rule = scan(c.w, fx, fy, true, full, 1.0);
-    const Residual lin = scan(c.w, fx, fy, false, full, 1.0);
-    report(tag + "_" + c.name + "_residual_rms", comp.rms_percent, "% of span", lin.rms_percent,
-           linear, {{"with_1995_minor_rule", rule.rms_percent}, {"minor_split_exponent", p}});
-    report(tag + "_" + c.name + "_residual_max", comp.max_percent, "% of span", lin.max_percent,
-           linear, {{"with_1995_minor_rule", rule.max_percent}, {"minor_split_exponent", p}});
+  for (const Case& c : kCases) {
+    if (physics == Physics::kPlay && std::string(c.name) == "full_range") continue;
+    const auto comp = scan(c.w, physics, ix, iy, true, p, kFrames);
+    const auto lin = scan(c.w, physics, ix, iy, false, 1.0, kFrames);
+    auto offset = [](const Residual& r) { return nlohmann::json{r.mean_x_nm, r.mean_y_nm}; };
+    nlohmann::json extra = {{"mean_error_xy_nm", offset(comp[1])},
+                            {"baseline_mean_error_xy_nm", offset(lin[1])}};
+    nlohmann::json extra_max = nlohmann::json::object();
+    if (!ix.family) {
+      const auto rule = scan(c.w, physics, ix, iy, true, 1.0, 2);
+      extra["with_1995_minor_rule"] = rule[1].rms_percent;
+      extra["minor_split_exponent"] = p;
+      extra_max = {{"with_1995_minor_rule", rule[1].max_percent}, {"minor_split_exponent", p}};
+    }
+    const std::string name = tag + "_" + c.name;
+    report(name + "_residual_rms", comp[1].rms_percent, "% of span", lin[1].rms_percent, linear,
+           extra);
+    report(name + "_residual_max", comp[1].max_percent, "% of span", lin[1].max_percent, linear,
+           extra_max);
+    const int last = kFrames - 1;
+    report(name + "_frame10_residual_rms", comp[last].rms_percent, "% of span",
+           lin[last].rms_percent, linear,
+           {{"mean_error_xy_nm", offset(comp[last])},
+            {"baseline_mean_error_xy_nm", offset(lin[last])}});
+    report(name + "_frame10_residual_max", comp[last].max_percent, "% of span",
+           lin[last].max_percent, linear);
   }
 }
 
@@ -302,8 +447,9 @@ void fit_figures(const std::string& path) {
 int main(int argc, char** argv) {
   std::string data = "../shared/data/piezo-150V-1Hz.csv";
   if (argc > 1) data = argv[1];
-  compensation_figures(false);
-  compensation_figures(true);
+  compensation_figures(Physics::kHysteresis);
+  compensation_figures(Physics::kAllEffects);
+  compensation_figures(Physics::kPlay);
   fit_figures(data);
   return 0;
 }

@@ -20,13 +20,13 @@ enum class CreepLaw {
 /// is Δh·S(t − t_i), superposed over all past steps, for 3·min_time_s ≲ t − t_i ≲ horizon_s/10
 /// (kPower) or ≤ horizon_s (kLog); before, the response is bounded, after, it saturates.
 /// γ is in both laws the growth of S per decade of time at τ = t0 (dS/dlog10 τ); under the
-/// power law the growth per decade itself grows as (τ/t0)^α: with the defaults 1.34 % per
-/// decade at 0.01 s, 1.5 % at 0.1 s, 2.1 % at 100 s.
+/// power law the growth per decade itself grows as (τ/t0)^α: with the defaults 1.37 % per
+/// decade at 0.01 s, 1.5 % at 0.1 s, 1.64 % at 1 s, 1.98 % at 100 s (typical PZT: 1 … 2 %).
 struct CreepConfig {
   bool enabled = true;              ///< false: the displacement is the hysteretic one, unchanged
   CreepLaw law = CreepLaw::kPower;  ///< the form of S(τ)
   double gamma_per_decade = 0.015;  ///< γ, relative growth per decade at t0; 0 … 0.2
-  double exponent = 0.05;           ///< α of the power law (kPower only); 0.02 … 0.5
+  double exponent = 0.04;           ///< α of the power law (kPower only); 0.02 … 0.5
   double t0_s = 0.1;                ///< t0, where the step response equals the step; 1e-4 … 100 s
   double min_time_s = 1e-3;         ///< fastest mode; the law holds from ~3× it; ≤ t0_s
   double horizon_s = 1e4;           ///< slowest mode: beyond it creep saturates; 10·t0_s … 1e7 s

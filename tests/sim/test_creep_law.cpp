@@ -14,7 +14,7 @@ namespace {
 
 // The default law's stated form: S(τ) = 1 + K·((τ/t0)^α − 1), K = γ/(α·ln 10) (sim:C1).
 double stated(double tau) {
-  const double a = 0.05, k = 0.015 / (a * std::log(10.0));
+  const double a = 0.04, k = 0.015 / (a * std::log(10.0));
   return 1.0 + k * (std::pow(tau / 0.1, a) - 1.0);
 }
 
@@ -37,18 +37,18 @@ TEST(SimCreepLaw, StepResponseFollowsThePowerLaw) {
               worst);
   EXPECT_LT(worst, 2e-4);  // of a step; the creep itself grows 0.06 of a step over this range
   // S − S0 with S0 = 1 − K is K·(τ/t0)^α: its log-log slope is α.
-  const double s0 = 1.0 - 0.015 / (0.05 * std::log(10.0));
+  const double s0 = 1.0 - 0.015 / (0.04 * std::log(10.0));
   for (double tau : {0.03, 1.0, 30.0}) {
     const double slope =
         std::log((k.step_response(tau * 2.0) - s0) / (k.step_response(tau) - s0)) / std::log(2.0);
-    EXPECT_NEAR(slope, 0.05, 0.003) << tau;
+    EXPECT_NEAR(slope, 0.04, 0.003) << tau;
   }
   // The growth per decade grows with time: 1–2 % of a step per decade over the range.
   const double early = k.step_response(0.1) - k.step_response(0.01);
   const double late = k.step_response(100.0) - k.step_response(10.0);
   std::printf("[measured] creep per decade: 0.01–0.1 s %.4f, 10–100 s %.4f\n", early, late);
-  EXPECT_NEAR(early, 0.01417, 5e-4);
-  EXPECT_NEAR(late, 0.02000, 5e-4);
+  EXPECT_NEAR(early, 0.01433, 5e-4);
+  EXPECT_NEAR(late, 0.01889, 5e-4);
 }
 
 // Fails if the default reverts to a logarithmic bank: the best fit a + b·log10 τ over

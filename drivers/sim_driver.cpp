@@ -64,6 +64,60 @@ driver_options::Check read_creep(const nlohmann::json& piezo, CreepConfig* c) {
   return driver_options::read_number(j, "t0_s", path, 1e-4, 100.0, &c->t0_s);
 }
 
+// "self_heating": a boolean (the sim's tube-scanner defaults, Y expanding opposite to X) or
+// {"enabled", "joule_per_nm_V", "tube_heat_capacity_J_per_K", …, "tube_nm_per_K": [x, y],
+// "housing_nm_per_K": [x, y]}; the bounds are lib/sim's (SimPiezo::make), named under this path.
+driver_options::Check read_self_heating(const nlohmann::json& piezo, SelfHeatingConfig* x,
+                                        SelfHeatingConfig* y) {
+  const std::string path = kPiezoPath + ".self_heating";
+  const nlohmann::json& j = member(piezo, "self_heating");
+  x->enabled = false;
+  if (j.is_boolean()) {
+    if (auto e = driver_options::read_bool(piezo, "self_heating", kPiezoPath, &x->enabled))
+      return e;
+  } else if (!j.is_null()) {
+    static constexpr const char* kKeys[] = {"enabled",
+                                            "joule_per_nm_V",
+                                            "tube_heat_capacity_J_per_K",
+                                            "tube_to_housing_W_per_K",
+                                            "housing_heat_capacity_J_per_K",
+                                            "housing_to_ambient_W_per_K",
+                                            "tube_nm_per_K",
+                                            "housing_nm_per_K"};
+    if (auto e = driver_options::check_object(j, path, kKeys)) return e;
+    x->enabled = true;
+    if (auto e = driver_options::read_bool(j, "enabled", path, &x->enabled)) return e;
+    const std::pair<const char*, double*> scalars[] = {
+        {"joule_per_nm_V", &x->joule_per_nm_V},
+        {"tube_heat_capacity_J_per_K", &x->tube_heat_capacity_J_per_K},
+        {"tube_to_housing_W_per_K", &x->tube_to_housing_W_per_K},
+        {"housing_heat_capacity_J_per_K", &x->housing_heat_capacity_J_per_K},
+        {"housing_to_ambient_W_per_K", &x->housing_to_ambient_W_per_K}};
+    for (const auto& [key, out] : scalars)
+      if (auto e = driver_options::read_number(j, key, path, -1e300, 1e300, out)) return e;
+  }
+  *y = *x;
+  y->tube_nm_per_K = -x->tube_nm_per_K;
+  y->housing_nm_per_K = -x->housing_nm_per_K;
+  const std::pair<const char*, double SelfHeatingConfig::*> per_axis[] = {
+      {"tube_nm_per_K", &SelfHeatingConfig::tube_nm_per_K},
+      {"housing_nm_per_K", &SelfHeatingConfig::housing_nm_per_K}};
+  for (const auto& [key, field] : per_axis) {
+    if (!j.is_object() || !j.contains(key)) continue;
+    std::vector<double> xy;
+    if (auto e = driver_options::read_numbers(j, key, path, 2, &xy)) return e;
+    if (xy.size() != 2) {
+      return ParamError{path + "." + key,
+                        std::to_string(xy.size()) + " numbers",
+                        "[x, y]: two numbers, nm/K",
+                        {}};
+    }
+    x->*field = xy[0];
+    y->*field = xy[1];
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SimDriver::SimDriver()
@@ -87,7 +141,8 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   if (auto e = read_fault_inject(options, &inject)) return e;
 
   const nlohmann::json& piezo = member(options, "piezo");
-  static constexpr const char* kPiezoKeys[] = {"creep", "drift", "mechanics", "play", "relays"};
+  static constexpr const char* kPiezoKeys[] = {"creep", "drift",  "mechanics",
+                                               "play",  "relays", "self_heating"};
   if (auto e = driver_options::check_object(piezo, kPiezoPath, kPiezoKeys)) return e;
   bool drift = false, mechanics = true;
   if (auto e = driver_options::read_bool(piezo, "drift", kPiezoPath, &drift)) return e;
@@ -96,22 +151,30 @@ driver_options::Check SimDriver::configure_device(const nlohmann::json& options,
   PiezoConfig c;
   c.creep.enabled = false;
   if (auto e = read_creep(piezo, &c.creep)) return e;
+  SelfHeatingConfig heat_y;
+  if (auto e = read_self_heating(piezo, &c.self_heating, &heat_y)) return e;
   if (auto e = read_play(piezo, &c.play)) return e;
   if (auto e = read_relays(piezo, &c.relays)) return e;
   c.sample_rate_Hz = sample_rate_hz;
   c.drift.enabled = drift;
   c.noise.enabled = false;  // sensor noise only: the true displacement is noise-free
   if (!mechanics) c.mechanics.order = 0;
+  PiezoConfig cy = c;
+  cy.self_heating = heat_y;
   auto x = SimPiezo::make(c);
-  if (!x) {
-    ParamError e = x.error();
-    e.field = kPiezoPath + "." + e.field;
-    return e;
+  auto y = x ? SimPiezo::make(cy) : x;
+  for (const auto* r : {&x, &y}) {
+    if (!*r) {
+      ParamError e = r->error();
+      e.field = kPiezoPath + "." + e.field;
+      return e;
+    }
   }
 
   // Everything is valid: only now does the driver change.
   piezo_ = c;
-  y_.emplace(x.value());  // the same axis, at rest in the same state
+  piezo_y_ = cy;
+  y_.emplace(std::move(y.value()));  // the same axis but for the sign of its expansion
   x_.emplace(std::move(x.value()));
   true_x_.assign(shared.fifo_samples, 0.0);
   true_y_.assign(shared.fifo_samples, 0.0);

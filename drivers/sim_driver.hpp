@@ -33,10 +33,10 @@ namespace spmscan {
 /// Options besides the shared ones: "record_path" (binary record file of every sample with its
 /// true displacement; empty, the default, records nothing), "queue_samples" (as the file
 /// driver), "sensor" (SensorOptions), "inject" (FaultInjectOptions) and "piezo":
-/// {"creep": false, "drift": false, "mechanics": true, "play": {"thresholds_V": [],
-/// "weights_nm_per_V": []}, "relays": {"up_V": [], "down_V": [], "weights_nm": []}} — the
-/// sim's Preisach defaults (±300 V → ±955 nm) are kept and the play and relay banks, empty
-/// unless given, add to them: a play bank of a few nm/V makes a backlash-dominated scanner.
+/// {"creep": false, "drift": false, "mechanics": true, "self_heating": false, "play":
+/// {"thresholds_V": [], "weights_nm_per_V": []}, "relays": {"up_V": [], "down_V": [], "weights_nm":
+/// []}} — the sim's Preisach defaults (±300 V → ±955 nm) are kept and the play and relay banks,
+/// empty unless given, add to them: a play bank of a few nm/V makes a backlash-dominated scanner.
 class SimDriver final : public EmulatedDac {
  public:
   SimDriver();  ///< unconfigured
@@ -56,8 +56,10 @@ class SimDriver final : public EmulatedDac {
   bool sensor_position(double* x_nm, double* y_nm) const noexcept override;
   /// Latest true displacement of the X and Y axes (any thread; RT-safe).
   bool true_position(double* x_nm, double* y_nm) const noexcept override;
-  /// The configuration both axes were built with (tests rebuild an axis from it).
+  /// The configuration the X axis was built with (tests rebuild an axis from it).
   const PiezoConfig& piezo_config() const { return piezo_; }
+  /// The Y axis's: X's but for the self-heating expansion coefficients.
+  const PiezoConfig& piezo_config_y() const { return piezo_y_; }
   /// Input rows overwritten before read_inputs() took them.
   std::uint64_t inputs_dropped() const noexcept { return inputs_.dropped(); }
 
@@ -77,7 +79,7 @@ class SimDriver final : public EmulatedDac {
   std::span<const double> drive(int c, const OutputBlock& block, std::size_t n) noexcept;
   void sense(std::uint64_t first, std::size_t n) noexcept;
 
-  PiezoConfig piezo_{};
+  PiezoConfig piezo_{}, piezo_y_{};
   std::optional<SimPiezo> x_, y_;
   SensorOptions sensor_options_{};
   std::array<PositionSensor, 2> sensor_{};

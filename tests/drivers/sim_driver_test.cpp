@@ -84,7 +84,7 @@ void check_record_is_the_physics(const json& piezo) {
   EXPECT_TRUE(f.has_true_position);
   ASSERT_EQ(f.records.size(), kBlocks * kN);
   auto x = SimPiezo::make(d.piezo_config());
-  auto y = SimPiezo::make(d.piezo_config());
+  auto y = SimPiezo::make(d.piezo_config_y());
   ASSERT_TRUE(x.ok() && y.ok());
   x.value().reset(0);
   y.value().reset(0);
@@ -110,6 +110,39 @@ TEST(SimDriver, RecordedTrueDisplacementIsWhatASeparatePiezoGives) {
 
 TEST(SimDriver, RecordIsThePhysicsWithCreepAndDriftToo) {
   check_record_is_the_physics(json{{"creep", true}, {"drift", true}});
+}
+
+TEST(SimDriver, RecordIsThePhysicsWithSelfHeatingToo) {
+  check_record_is_the_physics(json{{"creep", true}, {"self_heating", {{"joule_per_nm_V", 1e-5}}}});
+}
+
+// "self_heating": a boolean (Y expands opposite to X) or an object with per-axis coefficients.
+TEST(SimDriver, SelfHeatingOptionSetsBothAxesAndNamesBadFields) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json::object(), kRate).ok());
+  EXPECT_FALSE(d.piezo_config().self_heating.enabled);
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"self_heating", true}}}}, kRate).ok());
+  EXPECT_TRUE(d.piezo_config().self_heating.enabled);
+  EXPECT_TRUE(d.piezo_config_y().self_heating.enabled);
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, SelfHeatingConfig{}.tube_nm_per_K);
+  EXPECT_EQ(d.piezo_config_y().self_heating.tube_nm_per_K, -SelfHeatingConfig{}.tube_nm_per_K);
+  const json heat{{"tube_nm_per_K", {30.0, 20.0}}, {"housing_to_ambient_W_per_K", 0.2}};
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"self_heating", heat}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, 30.0);
+  EXPECT_EQ(d.piezo_config_y().self_heating.tube_nm_per_K, 20.0);
+  EXPECT_EQ(d.piezo_config_y().self_heating.housing_nm_per_K,
+            -SelfHeatingConfig{}.housing_nm_per_K);
+  EXPECT_EQ(d.piezo_config_y().self_heating.housing_to_ambient_W_per_K, 0.2);
+  auto field = [&](const json& h) {
+    const auto r = d.configure(json{{"piezo", {{"self_heating", h}}}}, kRate);
+    return r.ok() ? std::string("ok") : r.error().field;
+  };
+  const std::string path = "driver.options.piezo.self_heating.";
+  EXPECT_EQ(field({{"tube_to_housing_W_per_K", 0.0}}), path + "tube_to_housing_W_per_K");
+  EXPECT_EQ(field({{"tube_nm_per_K", {1.0}}}), path + "tube_nm_per_K");
+  EXPECT_EQ(field({{"housing_nm_per_K", {1.0, 2e7}}}), path + "housing_nm_per_K");
+  EXPECT_EQ(field({{"watts", 1}}), path + "watts");
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, 30.0) << "a refused one changes nothing";
 }
 
 // A backlash-dominated scanner: the Preisach part (±955 nm, 210 nm between the branches at

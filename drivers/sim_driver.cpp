@@ -44,7 +44,8 @@ driver_options::Check read_creep(const nlohmann::json& piezo, CreepConfig* c) {
   const std::string path = kPiezoPath + ".creep";
   const nlohmann::json& j = member(piezo, "creep");
   if (j.is_null()) return std::nullopt;
-  if (j.is_boolean()) return driver_options::read_bool(piezo, "creep", kPiezoPath, &c->enabled);
+  // Neither a boolean nor an object: read_bool's error ("true or false", the common form).
+  if (!j.is_object()) return driver_options::read_bool(piezo, "creep", kPiezoPath, &c->enabled);
   static constexpr const char* kKeys[] = {"enabled", "law", "gamma_per_decade", "exponent", "t0_s"};
   if (auto e = driver_options::check_object(j, path, kKeys)) return e;
   c->enabled = true;
@@ -72,7 +73,7 @@ driver_options::Check read_self_heating(const nlohmann::json& piezo, SelfHeating
   const std::string path = kPiezoPath + ".self_heating";
   const nlohmann::json& j = member(piezo, "self_heating");
   x->enabled = false;
-  if (j.is_boolean()) {
+  if (!j.is_null() && !j.is_object()) {
     if (auto e = driver_options::read_bool(piezo, "self_heating", kPiezoPath, &x->enabled))
       return e;
   } else if (!j.is_null()) {

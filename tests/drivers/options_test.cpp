@@ -105,7 +105,7 @@ TEST(DriverOptions, ErrorsNameTheJsonPathTheValueAndTheRange) {
   EXPECT_EQ(e.allowed, "true or false");
   e = configure_error("sim", json{{"piezo", {{"hysteresis", true}}}});
   EXPECT_EQ(e.field, "driver.options.piezo.hysteresis");
-  EXPECT_EQ(e.allowed, "one of the keys creep, drift, mechanics, play, relays");
+  EXPECT_EQ(e.allowed, "one of the keys creep, drift, mechanics, play, relays, self_heating");
   e = configure_error("sim", json{{"record_path", 7}});
   EXPECT_EQ(e.field, "driver.options.record_path");
 }

@@ -33,6 +33,31 @@ TEST(SimDriver, DefaultsAreCreepDriftAndNoiseOffMechanicsOn) {
   EXPECT_EQ(d.piezo_config().mechanics.order, 0);
 }
 
+// "creep" is a boolean (the default power law) or an object choosing the law and its constants.
+TEST(SimDriver, CreepObjectChoosesTheLawAndNamesBadFields) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", true}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().creep.law, CreepLaw::kPower);
+  const json log{{"law", "log"}, {"gamma_per_decade", 0.02}, {"t0_s", 0.5}};
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", log}}}}, kRate).ok());
+  EXPECT_TRUE(d.piezo_config().creep.enabled);
+  EXPECT_EQ(d.piezo_config().creep.law, CreepLaw::kLog);
+  EXPECT_EQ(d.piezo_config().creep.gamma_per_decade, 0.02);
+  EXPECT_EQ(d.piezo_config().creep.t0_s, 0.5);
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"creep", {{"exponent", 0.1}}}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().creep.exponent, 0.1);
+  auto field = [&](const json& creep) {
+    const auto r = d.configure(json{{"piezo", {{"creep", creep}}}}, kRate);
+    return r.ok() ? std::string("ok") : r.error().field;
+  };
+  EXPECT_EQ(field({{"law", "stretched"}}), "driver.options.piezo.creep.law");
+  EXPECT_EQ(field({{"exponent", 0.9}}), "driver.options.piezo.creep.exponent");
+  EXPECT_EQ(field({{"gamma_per_decade", -1}}), "driver.options.piezo.creep.gamma_per_decade");
+  EXPECT_EQ(field({{"tau", 1}}), "driver.options.piezo.creep.tau");
+  EXPECT_EQ(field("yes"), "driver.options.piezo.creep");
+  EXPECT_EQ(d.piezo_config().creep.exponent, 0.1) << "a refused configuration changes nothing";
+}
+
 // Runs blocks through a recording sim driver and replays the record's volts through fresh
 // axes built from the same configuration, reset the same way.
 void check_record_is_the_physics(const json& piezo) {
@@ -59,7 +84,7 @@ void check_record_is_the_physics(const json& piezo) {
   EXPECT_TRUE(f.has_true_position);
   ASSERT_EQ(f.records.size(), kBlocks * kN);
   auto x = SimPiezo::make(d.piezo_config());
-  auto y = SimPiezo::make(d.piezo_config());
+  auto y = SimPiezo::make(d.piezo_config_y());
   ASSERT_TRUE(x.ok() && y.ok());
   x.value().reset(0);
   y.value().reset(0);
@@ -85,6 +110,39 @@ TEST(SimDriver, RecordedTrueDisplacementIsWhatASeparatePiezoGives) {
 
 TEST(SimDriver, RecordIsThePhysicsWithCreepAndDriftToo) {
   check_record_is_the_physics(json{{"creep", true}, {"drift", true}});
+}
+
+TEST(SimDriver, RecordIsThePhysicsWithSelfHeatingToo) {
+  check_record_is_the_physics(json{{"creep", true}, {"self_heating", {{"joule_per_nm_V", 1e-5}}}});
+}
+
+// "self_heating": a boolean (Y expands opposite to X) or an object with per-axis coefficients.
+TEST(SimDriver, SelfHeatingOptionSetsBothAxesAndNamesBadFields) {
+  SimDriver d;
+  ASSERT_TRUE(d.configure(json::object(), kRate).ok());
+  EXPECT_FALSE(d.piezo_config().self_heating.enabled);
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"self_heating", true}}}}, kRate).ok());
+  EXPECT_TRUE(d.piezo_config().self_heating.enabled);
+  EXPECT_TRUE(d.piezo_config_y().self_heating.enabled);
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, SelfHeatingConfig{}.tube_nm_per_K);
+  EXPECT_EQ(d.piezo_config_y().self_heating.tube_nm_per_K, -SelfHeatingConfig{}.tube_nm_per_K);
+  const json heat{{"tube_nm_per_K", {30.0, 20.0}}, {"housing_to_ambient_W_per_K", 0.2}};
+  ASSERT_TRUE(d.configure(json{{"piezo", {{"self_heating", heat}}}}, kRate).ok());
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, 30.0);
+  EXPECT_EQ(d.piezo_config_y().self_heating.tube_nm_per_K, 20.0);
+  EXPECT_EQ(d.piezo_config_y().self_heating.housing_nm_per_K,
+            -SelfHeatingConfig{}.housing_nm_per_K);
+  EXPECT_EQ(d.piezo_config_y().self_heating.housing_to_ambient_W_per_K, 0.2);
+  auto field = [&](const json& h) {
+    const auto r = d.configure(json{{"piezo", {{"self_heating", h}}}}, kRate);
+    return r.ok() ? std::string("ok") : r.error().field;
+  };
+  const std::string path = "driver.options.piezo.self_heating.";
+  EXPECT_EQ(field({{"tube_to_housing_W_per_K", 0.0}}), path + "tube_to_housing_W_per_K");
+  EXPECT_EQ(field({{"tube_nm_per_K", {1.0}}}), path + "tube_nm_per_K");
+  EXPECT_EQ(field({{"housing_nm_per_K", {1.0, 2e7}}}), path + "housing_nm_per_K");
+  EXPECT_EQ(field({{"watts", 1}}), path + "watts");
+  EXPECT_EQ(d.piezo_config().self_heating.tube_nm_per_K, 30.0) << "a refused one changes nothing";
 }
 
 // A backlash-dominated scanner: the Preisach part (±955 nm, 210 nm between the branches at

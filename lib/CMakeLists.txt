@@ -57,3 +57,8 @@ add_library(spmscan_rt INTERFACE)
 target_include_directories(spmscan_rt INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(spmscan_rt INTERFACE cxx_std_20)
 
+
+# spmscan_calib: the calibration run's drive sequences and the identification pipeline (pure).
+file(GLOB SPMSCAN_CALIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/calib/*.cpp)
+add_library(spmscan_calib STATIC ${SPMSCAN_CALIB_SOURCES})
+target_link_libraries(spmscan_calib PUBLIC spmscan_fit spmscan_hce spmscan_model)

@@ -27,6 +27,7 @@ spmscan_test_suite(family spmscan_family spmscan_schema)
 spmscan_test_suite(hce spmscan_hce)
 spmscan_test_suite(sim spmscan_sim)
 spmscan_test_suite(fit spmscan_fit spmscan_sim)
+spmscan_test_suite(calib spmscan_calib spmscan_sim)
 spmscan_test_suite(scan spmscan_scan)
 spmscan_test_suite(schema spmscan_schema)
 

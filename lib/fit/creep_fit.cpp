@@ -194,7 +194,10 @@ Result<CreepFitResult> fit_creep(std::span<const double> x, std::span<const doub
   res.observations = static_cast<int>(p.obs.size());
   Alternated al, am;
   res.log = fit_log(p, sample_rate_hz, options, al, res.stopped);
-  if (res.stopped && al.levels.size() == 0) return res;
+  if (res.stopped || (options.should_stop && options.should_stop())) {
+    res.stopped = true;
+    return res;
+  }
   res.log.rms = std::sqrt(al.rss / p.obs.size());
   res.log.bic = bic(al.rss, p.obs.size(), levels + res.log.parameters);
   res.modes = fit_modes(p, sample_rate_hz, options, al.levels, am);

@@ -14,6 +14,7 @@ Eigen::VectorXd solve_passive(const Eigen::MatrixXd& a, const Eigen::VectorXd& b
   std::vector<int> cols;
   for (int j = 0; j < static_cast<int>(passive.size()); ++j)
     if (passive[j]) cols.push_back(j);
+  if (cols.empty()) return Eigen::VectorXd::Zero(a.cols());
   Eigen::MatrixXd ap(a.rows(), static_cast<Eigen::Index>(cols.size()));
   for (std::size_t c = 0; c < cols.size(); ++c)
     ap.col(static_cast<Eigen::Index>(c)) = a.col(cols[c]);

@@ -34,7 +34,7 @@ Table tabulate(const Prepared& p, int k, const Basis& phi) {
   Table t{static_cast<int>(p.step_t.size()), k, {}};
   t.v.assign(p.obs.size() * t.holds * k, 0.0);
   for (std::size_t o = 0; o < p.obs.size(); ++o) {
-    for (int i = 0; i <= p.obs[o].hold; ++i) {
+    for (int i = p.first(p.obs[o].hold); i <= p.obs[o].hold; ++i) {
       for (int m = 0; m < k; ++m)
         t.v[(o * t.holds + i) * k + m] = phi(m, p.obs[o].t_s - p.step_t[i]);
     }
@@ -42,28 +42,31 @@ Table tabulate(const Prepared& p, int k, const Basis& phi) {
   return t;
 }
 
-// The levels given the law: y_o = L_{j} + Σ_{i≤j} (L_i − L_{i−1})·c(t_o − t_i), plus a row
-// that holds L_{−1} at the sensor's reading where the drive began to move into the first hold
-// (seen otherwise only through the product of the first step and the law: not identifiable).
+// The levels given the law: y_o = L_{j} + Σ_{i≤j} (L_i − L_{i−1})·c(t_o − t_i) (for independent
+// holds only i = j, from the hold's own starting level), plus a row per chain of steps that
+// holds its starting level at the sensor's reading where the drive began to move into it (seen
+// otherwise only through the product of the first step and the law: not identifiable).
 Eigen::VectorXd solve_levels(const Prepared& p, const Table& t, const Eigen::VectorXd& theta) {
   const auto n = static_cast<Eigen::Index>(p.obs.size());
-  const int holds = t.holds;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n + 1, holds + 1);
-  Eigen::VectorXd b(n + 1);
+  const int chains = p.independent ? p.holds() : 1;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n + chains, p.columns());
+  Eigen::VectorXd b(n + chains);
   for (Eigen::Index o = 0; o < n; ++o) {
     const int j = p.obs[o].hold;
     a(o, j + 1) += 1.0;
-    for (int i = 0; i <= j; ++i) {
+    for (int i = p.first(j); i <= j; ++i) {
       double c = 0.0;
       for (int m = 0; m < t.k; ++m)
         c += theta(m) * t.at(o, i, m);
       a(o, i + 1) += c;
-      a(o, i) -= c;
+      a(o, p.prev_col(i)) -= c;
     }
     b(o) = p.obs[o].y;
   }
-  a(n, 0) = 1e3;
-  b(n) = 1e3 * p.before;
+  for (int c = 0; c < chains; ++c) {
+    a(n + c, p.prev_col(c)) = 1e3;
+    b(n + c) = 1e3 * p.befores[c];
+  }
   return a.colPivHouseholderQr().solve(b);
 }
 
@@ -75,8 +78,8 @@ Eigen::VectorXd solve_law(const Prepared& p, const Table& t, const Eigen::Vector
   Eigen::VectorXd r(n);
   for (Eigen::Index o = 0; o < n; ++o) {
     const int j = p.obs[o].hold;
-    for (int i = 0; i <= j; ++i) {
-      const double step = lv(i + 1) - lv(i);
+    for (int i = p.first(j); i <= j; ++i) {
+      const double step = lv(i + 1) - lv(p.prev_col(i));
       for (int m = 0; m < t.k; ++m)
         a(o, m) += step * t.at(o, i, m);
     }
@@ -91,11 +94,11 @@ double rss_of(const Prepared& p, const Table& t, const Eigen::VectorXd& lv,
   for (std::size_t o = 0; o < p.obs.size(); ++o) {
     const int j = p.obs[o].hold;
     double m = lv(j + 1);
-    for (int i = 0; i <= j; ++i) {
+    for (int i = p.first(j); i <= j; ++i) {
       double c = 0.0;
       for (int k = 0; k < t.k; ++k)
         c += theta(k) * t.at(o, i, k);
-      m += (lv(i + 1) - lv(i)) * c;
+      m += (lv(i + 1) - lv(p.prev_col(i))) * c;
     }
     s += (m - p.obs[o].y) * (m - p.obs[o].y);
   }
@@ -207,11 +210,11 @@ Result<CreepFitResult> fit_creep(std::span<const double> x, std::span<const doub
   res.law = modes ? CreepLaw::kModes : CreepLaw::kLog;
   res.params = modes ? res.modes.params : res.log.params;
   const Eigen::VectorXd& lv = modes ? am.levels : al.levels;
-  res.levels.assign(lv.data(), lv.data() + lv.size());
+  res.levels.assign(lv.data(), lv.data() + levels);
   double s2 = 0.0;
-  for (Eigen::Index i = 1; i < lv.size(); ++i)
-    s2 += (lv(i) - lv(i - 1)) * (lv(i) - lv(i - 1));
-  res.step_rms = std::sqrt(s2 / std::max<Eigen::Index>(1, lv.size() - 1));
+  for (int j = 0; j < p.holds(); ++j)
+    s2 += (lv(j + 1) - lv(p.prev_col(j))) * (lv(j + 1) - lv(p.prev_col(j)));
+  res.step_rms = std::sqrt(s2 / p.holds());
   return res;
 }
 

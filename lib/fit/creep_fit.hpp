@@ -32,6 +32,11 @@ struct CreepFitOptions {
   /// predict_holds: the start of each hold (after settle_s) from which its hysteretic level is
   /// estimated; the prediction is judged on the rest of the hold.
   double level_window_s = 0.5;
+  /// Each hold its own history: the creep of hold j comes from the step into it alone, from the
+  /// sensor's reading where the drive began to move (earlier steps ignored). For records whose
+  /// holds are separated by events the law does not describe (a ceramic switching its
+  /// polarization in between); off, every step's creep runs on through all later holds.
+  bool independent_holds = false;
   FitStopCheck should_stop;  ///< polled between candidates; a stop returns what was reached
 };
 
@@ -50,7 +55,8 @@ struct CreepFitResult {
   CreepLawFit log;                ///< the log law (γ, t0)
   CreepLawFit modes;              ///< the bank of non-negative modes at fixed log-spaced τ
   /// The hysteretic (instantaneous) displacement of each hold, y units; levels[0] is the level
-  /// before the first hold, levels[j + 1] that of hold j.
+  /// before the first hold, levels[j + 1] that of hold j (independent_holds: each hold's own
+  /// starting level is the sensor's reading where the drive began to move into it).
   std::vector<double> levels;
   int observations = 0;   ///< time bins fitted
   double step_rms = 0.0;  ///< RMS of the level steps, y units (to make rms relative)

@@ -119,12 +119,14 @@ Prepared prepare(std::span<const double> x, std::span<const double> y, double ra
                  std::span<const CreepHold> holds, const CreepFitOptions& o) {
   Prepared p;
   p.first_tau_s = 1e300;
+  p.independent = o.independent_holds;
   const double tol = default_tolerance(x);
   std::size_t prev_end = 0;
   for (std::size_t j = 0; j < holds.size(); ++j) {
     const auto& h = holds[j];
     const std::size_t r = ramp_start(x, h.begin, prev_end, tol);
-    if (j == 0) p.before = level_before(x, y, r, tol);
+    p.befores.push_back(level_before(x, y, r, tol));
+    if (j == 0) p.before = p.befores.front();
     p.step_t.push_back(0.5 * static_cast<double>(r + h.begin) / rate);
     const auto skip = static_cast<std::size_t>(std::ceil(o.settle_s * rate));
     const std::size_t b = std::min(h.begin + skip, h.end - 2);

@@ -20,9 +20,20 @@ struct Observation {
 struct Prepared {
   std::vector<double> step_t;  ///< per hold: the middle of the ramp into it, s from sample 0
   std::vector<Observation> obs;
-  double first_tau_s = 0.0;  ///< the shortest time after a step that is observed
-  double span_s = 0.0;       ///< from the first step to the end of the last hold
-  double before = 0.0;       ///< the sensor where the drive started to move into the first hold
+  double first_tau_s = 0.0;     ///< the shortest time after a step that is observed
+  double span_s = 0.0;          ///< from the first step to the end of the last hold
+  double before = 0.0;          ///< the sensor where the drive started to move into the first hold
+  std::vector<double> befores;  ///< the same for every hold
+  bool independent = false;     ///< CreepFitOptions::independent_holds
+
+  int holds() const { return static_cast<int>(step_t.size()); }
+  /// The first step whose creep reaches hold j: 0, or j for independent holds.
+  int first(int j) const { return independent ? j : 0; }
+  /// The column of the level the step into hold j starts from: L_{j−1} at column j (L_{−1} at
+  /// 0), or, for independent holds, the hold's own starting level at column holds() + j.
+  int prev_col(int j) const { return independent && j > 0 ? holds() + j : j; }
+  /// Columns of the level vector: L_{−1}, L_0 … L_{J−1} (then the starting levels B_1 … B_{J−1}).
+  int columns() const { return independent ? 2 * holds() : holds() + 1; }
 };
 
 /// Checks the record, the holds and the options; the error names the field.

@@ -10,13 +10,19 @@
 namespace spmscan {
 namespace {
 
-// Σ_{m≤j} ΔL_m·c(t − t_m) with ΔL_m = L_{m+1} − L_m (levels[0] the level before hold 0).
+// The level the step into hold m starts from: L_{m−1} (levels[m]), or the measured one.
+double start_level(const std::vector<double>& levels, const creep_detail::Prepared& p, int m) {
+  return p.independent ? p.befores[m] : levels[m];
+}
+
+// Σ_{m≤j} ΔL_m·c(t − t_m) with ΔL_m = L_m − (its start level); levels[0] the level before hold 0.
+// Independent holds: only m = j, from the hold's own starting level.
 double creep_sum(const CreepModel* law, const std::vector<double>& levels,
-                 const std::vector<double>& step_t, int j, double t) {
+                 const creep_detail::Prepared& p, int j, double t) {
   if (law == nullptr) return 0.0;
   double s = 0.0;
-  for (int m = 0; m <= j; ++m)
-    s += (levels[m + 1] - levels[m]) * law->step_creep(t - step_t[m]);
+  for (int m = p.first(j); m <= j; ++m)
+    s += (levels[m + 1] - start_level(levels, p, m)) * law->step_creep(t - p.step_t[m]);
   return s;
 }
 
@@ -51,15 +57,16 @@ Result<HoldPrediction> predict_holds(const CreepParams* params, std::span<const 
     for (std::size_t i = b; i < w; ++i) {
       const double t = static_cast<double>(i) / rate;
       const double cj = c != nullptr ? c->step_creep(t - p.step_t[j]) : 0.0;
-      const double known = creep_sum(c, levels, p.step_t, jj, t) - (levels[j + 1] - levels[j]) * cj;
+      const double prev = start_level(levels, p, jj);
+      const double known = creep_sum(c, levels, p, jj, t) - (levels[j + 1] - prev) * cj;
       const double a = 1.0 + cj;
-      num += a * (y[i] - known + levels[j] * cj);
+      num += a * (y[i] - known + prev * cj);
       den += a * a;
     }
     levels[j + 1] = num / den;
     for (std::size_t i = w; i < holds[j].end; ++i) {
       const double t = static_cast<double>(i) / rate;
-      const double e = std::abs(y[i] - levels[j + 1] - creep_sum(c, levels, p.step_t, jj, t));
+      const double e = std::abs(y[i] - levels[j + 1] - creep_sum(c, levels, p, jj, t));
       sum += e;
       r.max_abs_error = std::max(r.max_abs_error, e);
       ++r.samples;

@@ -90,3 +90,42 @@ TEST(CreepFit, PredictsHoldsOfAnotherRecord) {
 
 }  // namespace
 }  // namespace spmscan
+
+namespace spmscan {
+namespace {
+
+// Each hold its own history: the law still comes out, and predicts far better than none.
+TEST(CreepFit, IndependentHoldsStillIdentifyTheLaw) {
+  SimPiezo sim = make_sim(3);
+  const Record r = steps(sim, {200.0, -150.0, 100.0, -250.0}, 3.0);
+  CreepFitOptions o;
+  o.independent_holds = true;
+  auto f = fit_creep(r.x, r.y, kRate, r.holds, o);
+  ASSERT_TRUE(f.ok()) << f.error().message();
+  EXPECT_GT(f->log.params.gamma_per_decade, 0.003);
+  auto fitted = predict_holds(&f->params, r.x, r.y, kRate, r.holds, o);
+  auto none = predict_holds(nullptr, r.x, r.y, kRate, r.holds, o);
+  ASSERT_TRUE(fitted.ok() && none.ok());
+  EXPECT_LT(fitted->mean_abs_error, 0.5 * none->mean_abs_error);
+}
+
+TEST(CreepFit, RejectsBadRecordsByName) {
+  const std::vector<double> x(100, 1.0), y(100, 2.0);
+  const std::vector<CreepHold> h{{10, 90}};
+  EXPECT_EQ(fit_creep(x, std::vector<double>(99), kRate, h).error().field, "y");
+  EXPECT_EQ(fit_creep(x, y, 0.0, h).error().field, "sample_rate_hz");
+  EXPECT_EQ(fit_creep(x, y, kRate, {}).error().field, "holds");
+  const std::vector<CreepHold> beyond{{10, 200}};
+  EXPECT_EQ(fit_creep(x, y, kRate, beyond).error().field, "holds[0].end");
+  const std::vector<CreepHold> overlap{{10, 50}, {40, 90}};
+  EXPECT_EQ(fit_creep(x, y, kRate, overlap).error().field, "holds[1].begin");
+  std::vector<double> bad = y;
+  bad[7] = NAN;
+  EXPECT_EQ(fit_creep(x, bad, kRate, h).error().field, "y[7]");
+  CreepFitOptions o;
+  o.bins_per_hold = 1;
+  EXPECT_EQ(fit_creep(x, y, kRate, h, o).error().field, "bins_per_hold");
+}
+
+}  // namespace
+}  // namespace spmscan

@@ -10,6 +10,8 @@ target_link_libraries(bench_hce_family PRIVATE spmscan_hce benchmark::benchmark
 
 add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_scan nlohmann_json::nlohmann_json)
+add_executable(bench_identify bench_identify.cpp)
+target_link_libraries(bench_identify PRIVATE spmscan_calib spmscan_sim nlohmann_json::nlohmann_json)
 
 # The engine's pipeline offline (bench_engine) and the running daemon's figures (bench_daemon,
 # driven by daemon_bench.sh).

@@ -5,10 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/bootstrap.sh >&2
 cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DSPMSCAN_TESTS=OFF -DSPMSCAN_BENCH=ON >/dev/null
-cmake --build build-bench -j"$(nproc)" --target bench_model bench_hce_family bench_accuracy >&2
+cmake --build build-bench -j"$(nproc)" --target bench_model bench_hce_family bench_accuracy bench_identify >&2
 ./build-bench/bench/bench_model --benchmark_min_time=0.05
 ./build-bench/bench/bench_hce_family --benchmark_min_time=0.05
 ./build-bench/bench/bench_accuracy ../shared/data/piezo-150V-1Hz.csv
+./build-bench/bench/bench_identify ../shared/data/pnzt
 # The daemon: its pipeline offline, then the running spmscand on the null driver (≈ 3 minutes).
 cmake --build build-bench -j"$(nproc)" --target spmscand bench_engine bench_daemon >&2
 ./build-bench/bench/bench_engine --benchmark_min_time=0.05

@@ -32,8 +32,8 @@ double predicted_residual(const CalibIdentification& r) {
   const double slope = p.bx > 0.0 ? p.by / p.bx : 0.0;
   const double m = slope * r.minor.rms_drive;
   const double s2 = r.loop.errors.rms * r.loop.errors.rms +
-                    (r.creep.law == CreepLaw::kModes ? r.creep.modes.rms * r.creep.modes.rms
-                                                     : r.creep.log.rms * r.creep.log.rms) +
+                    (r.creep.law == CreepModelLaw::kModes ? r.creep.modes.rms * r.creep.modes.rms
+                                                          : r.creep.log.rms * r.creep.log.rms) +
                     m * m;
   return p.by > 0.0 ? 100.0 * std::sqrt(s2) / (2.0 * p.by) : 0.0;
 }

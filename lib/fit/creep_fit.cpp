@@ -164,7 +164,7 @@ CreepLawFit fit_modes(const Prepared& p, double rate, const CreepFitOptions& o,
       p, k, [&](int m, double t) { return 1.0 - std::exp(-t / tau[m]); }, kCreepModeWeightMax,
       2 * o.alternations, start);
   CreepLawFit f;
-  f.params = {.sample_rate_hz = rate, .law = CreepLaw::kModes};
+  f.params = {.sample_rate_hz = rate, .law = CreepModelLaw::kModes};
   double total = 0.0;
   for (int m = 0; m < k; ++m) {
     if (r.theta(m) <= 0.0) continue;
@@ -207,7 +207,7 @@ Result<CreepFitResult> fit_creep(std::span<const double> x, std::span<const doub
   res.modes.rms = std::sqrt(am.rss / p.obs.size());
   res.modes.bic = bic(am.rss, p.obs.size(), levels + res.modes.parameters);
   const bool modes = res.modes.params.modes > 0 && res.modes.bic < res.log.bic - options.bic_margin;
-  res.law = modes ? CreepLaw::kModes : CreepLaw::kLog;
+  res.law = modes ? CreepModelLaw::kModes : CreepModelLaw::kLog;
   res.params = modes ? res.modes.params : res.log.params;
   const Eigen::VectorXd& lv = modes ? am.levels : al.levels;
   res.levels.assign(lv.data(), lv.data() + levels);

@@ -50,10 +50,11 @@ struct CreepLawFit {
 
 /// What fit_creep found.
 struct CreepFitResult {
-  CreepLaw law = CreepLaw::kLog;  ///< the law chosen by the BIC (log unless modes beat it)
-  CreepParams params;             ///< the chosen law's parameters
-  CreepLawFit log;                ///< the log law (γ, t0)
-  CreepLawFit modes;              ///< the bank of non-negative modes at fixed log-spaced τ
+  CreepModelLaw law =
+      CreepModelLaw::kLog;  ///< the law chosen by the BIC (log unless modes beat it)
+  CreepParams params;       ///< the chosen law's parameters
+  CreepLawFit log;          ///< the log law (γ, t0)
+  CreepLawFit modes;        ///< the bank of non-negative modes at fixed log-spaced τ
   /// The hysteretic (instantaneous) displacement of each hold, y units; levels[0] is the level
   /// before the first hold, levels[j + 1] that of hold j (independent_holds: each hold's own
   /// starting level is the sensor's reading where the drive began to move into it).

@@ -11,8 +11,8 @@ namespace spmscan {
 using check::bad;
 using check::within;
 
-const char* creep_law_name(CreepLaw law) {
-  return law == CreepLaw::kModes ? "modes" : "log";
+const char* creep_law_name(CreepModelLaw law) {
+  return law == CreepModelLaw::kModes ? "modes" : "log";
 }
 
 namespace {
@@ -57,17 +57,17 @@ std::optional<ParamError> check_modes(const CreepParams& p) {
 }  // namespace
 
 Result<CreepModel> CreepModel::make(const CreepParams& p) {
-  if (p.law != CreepLaw::kLog && p.law != CreepLaw::kModes) {
+  if (p.law != CreepModelLaw::kLog && p.law != CreepModelLaw::kModes) {
     return bad("law", static_cast<double>(p.law), "log (0) or modes (1)");
   }
-  if (auto e = p.law == CreepLaw::kLog ? check_log(p) : check_modes(p)) return *e;
+  if (auto e = p.law == CreepModelLaw::kLog ? check_log(p) : check_modes(p)) return *e;
   if (!within(p.sample_rate_hz, kCreepRateMinHz, kCreepRateMaxHz)) {
     return bad("sample_rate_hz", p.sample_rate_hz, "1 … 1e7 Hz");
   }
   CreepModel c;
   c.law_ = p.law;
   const double dt = 1.0 / p.sample_rate_hz;
-  if (p.law == CreepLaw::kModes) {
+  if (p.law == CreepModelLaw::kModes) {
     c.modes_ = p.modes;
     c.gamma_ = 1.0;
     for (int k = 0; k < c.modes_; ++k) {
@@ -116,7 +116,7 @@ double CreepModel::step_creep(double tau_s) const {
 }
 
 double CreepModel::log_law(double tau_s) const {
-  if (law_ == CreepLaw::kModes) return step_creep(tau_s);
+  if (law_ == CreepModelLaw::kModes) return step_creep(tau_s);
   // Σ ½·(1 − e^{−τ/τ_k}), independent of γ (also γ = 0).
   double s = 0.0;
   for (int k = 0; k < modes_; ++k)

@@ -8,14 +8,14 @@
 
 namespace spmscan {
 
-/// Which law a CreepModel is built from.
-enum class CreepLaw : std::uint8_t {
+/// Which law a CreepModel is built from (not the sim's CreepLaw of lib/sim/creep.hpp).
+enum class CreepModelLaw : std::uint8_t {
   kLog,    ///< logarithmic: Δy·(1 + γ·log10(1 + τ/t0)), approximated by a mode bank
   kModes,  ///< explicit: Δy·(1 + Σ_k w_k·(1 − e^{−τ/τ_k})), the modes given
 };
 
 /// Name of a creep law: "log", "modes".
-const char* creep_law_name(CreepLaw law);
+const char* creep_law_name(CreepModelLaw law);
 
 /// Most modes a bank can hold: two per decade over twelve decades.
 inline constexpr int kMaxCreepModes = 24;
@@ -37,12 +37,12 @@ inline constexpr double kCreepTotalWeightMax = 2.0;  ///< Σ w_k ≤ this (creep
 /// decade from t0 to the horizon). kModes: Δy·(1 + Σ_k w_k·(1 − e^{−(t − t_i)/τ_k})) with the
 /// modes given (e.g. identified by fit_creep); gamma, t0 and horizon are then unused.
 struct CreepParams {
-  double gamma_per_decade = 0.015;  ///< γ, relative growth per decade of time; 0 … 0.2
-  double t0_s = 0.1;                ///< t0, the time scale of the log law; 1e-4 … 10 s
-  double horizon_s = 3600.0;        ///< memory: beyond it creep saturates; 10·t0 … 1e6 s
-  double sample_rate_hz = 10000.0;  ///< rate of the samples the model is stepped at
-  CreepLaw law = CreepLaw::kLog;    ///< which law the model is built from
-  int modes = 0;                    ///< kModes: how many modes; 1 … kMaxCreepModes
+  double gamma_per_decade = 0.015;          ///< γ, relative growth per decade of time; 0 … 0.2
+  double t0_s = 0.1;                        ///< t0, the time scale of the log law; 1e-4 … 10 s
+  double horizon_s = 3600.0;                ///< memory: beyond it creep saturates; 10·t0 … 1e6 s
+  double sample_rate_hz = 10000.0;          ///< rate of the samples the model is stepped at
+  CreepModelLaw law = CreepModelLaw::kLog;  ///< which law the model is built from
+  int modes = 0;                            ///< kModes: how many modes; 1 … kMaxCreepModes
   std::array<double, kMaxCreepModes> tau_s{};   ///< kModes: τ_k, kCreepTauMinS … kCreepTauMaxS
   std::array<double, kMaxCreepModes> weight{};  ///< kModes: w_k ≥ 0, Σ ≤ kCreepTotalWeightMax
 };
@@ -82,7 +82,7 @@ class CreepModel {
   double step_creep(double tau_s) const;
 
   int modes() const { return modes_; }           ///< how many modes the bank holds
-  CreepLaw law() const { return law_; }          ///< the law it was built from
+  CreepModelLaw law() const { return law_; }     ///< the law it was built from
   double tau(int k) const { return tau_[k]; }    ///< τ_k of mode k < modes()
   double gain(int k) const { return gain_[k]; }  ///< g_k of mode k < modes()
 
@@ -94,7 +94,7 @@ class CreepModel {
   std::array<double, kMaxCreepModes> gain_{};   // g_k
   double gamma_ = 0.0, h_ref_ = 0.0;
   int modes_ = 0;
-  CreepLaw law_ = CreepLaw::kLog;
+  CreepModelLaw law_ = CreepModelLaw::kLog;
 };
 
 }  // namespace spmscan

@@ -10,7 +10,7 @@ namespace {
 
 CreepParams two_modes() {
   CreepParams p;
-  p.law = CreepLaw::kModes;
+  p.law = CreepModelLaw::kModes;
   p.modes = 2;
   p.tau_s[0] = 0.1;
   p.tau_s[1] = 10.0;
@@ -25,7 +25,7 @@ TEST(CreepModes, StepFollowsTheModes) {
   auto c = CreepModel::make(two_modes());
   ASSERT_TRUE(c.ok()) << c.error().message();
   CreepModel m = c.value();
-  EXPECT_EQ(m.law(), CreepLaw::kModes);
+  EXPECT_EQ(m.law(), CreepModelLaw::kModes);
   EXPECT_EQ(m.modes(), 2);
   m.reset(0.0);
   for (int i = 1; i <= 5000; ++i) {
@@ -58,10 +58,10 @@ TEST(CreepModes, CompensationCancelsModelledCreep) {
 // The log law as before: step_creep is γ times log_law.
 TEST(CreepModes, LogLawStillALogBank) {
   CreepModel m = CreepModel::make({.gamma_per_decade = 0.02}).value();
-  EXPECT_EQ(m.law(), CreepLaw::kLog);
+  EXPECT_EQ(m.law(), CreepModelLaw::kLog);
   EXPECT_NEAR(m.step_creep(10.0), 0.02 * m.log_law(10.0), 1e-15);
   EXPECT_NEAR(m.log_law(10.0), std::log10(1.0 + 10.0 / 0.1), 0.08);
-  EXPECT_STREQ(creep_law_name(CreepLaw::kModes), "modes");
+  EXPECT_STREQ(creep_law_name(CreepModelLaw::kModes), "modes");
 }
 
 TEST(CreepModes, RejectsBadModesByName) {
@@ -85,7 +85,7 @@ TEST(CreepModes, RejectsBadModesByName) {
   p.weight[2] = 0.5;
   EXPECT_EQ(CreepModel::make(p).error().field, "weight");
   p = two_modes();
-  p.law = static_cast<CreepLaw>(7);
+  p.law = static_cast<CreepModelLaw>(7);
   EXPECT_EQ(CreepModel::make(p).error().field, "law");
   p = two_modes();
   p.sample_rate_hz = NAN;

@@ -33,6 +33,8 @@ add_library(spmscan_hce STATIC
   hce/creep.cpp
   hce/inverse.cpp
   hce/memory.cpp
+  hce/minor_law.cpp
+  hce/forward.cpp
 )
 target_link_libraries(spmscan_hce PUBLIC spmscan_family spmscan_model)
 target_compile_options(spmscan_hce PRIVATE -fno-math-errno)

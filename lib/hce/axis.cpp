@@ -9,20 +9,6 @@
 
 namespace spmscan {
 
-Result<bool> check_options(const HceOptions& options) {
-  if (!(options.minor_split_exponent >= HceOptions::kMinSplitExponent &&
-        options.minor_split_exponent <= HceOptions::kMaxSplitExponent)) {
-    return check::bad("minor_split_exponent", options.minor_split_exponent,
-                      "0.5 … 4 (1: the 1995 rule)");
-  }
-  if (options.minor_loops != MinorLoopLaw::kScaled &&
-      options.minor_loops != MinorLoopLaw::kCongruent) {
-    return check::bad("minor_loops", static_cast<double>(options.minor_loops),
-                      "0 (scaled, 1995) or 1 (congruent, Masing)");
-  }
-  return true;
-}
-
 HceAxis::HceAxis(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt)
     : detail::HceAxisState{inv, mem, opt} {
   // The lower saturation point ends the descending branch; in closed form both branches meet
@@ -98,36 +84,8 @@ void HceAxis::reset(double at) {
 }
 
 void HceAxis::refresh_map() {
-  const MemoryBranch& b = memory_.branch();
-  const double d = b.dir;
-  const double span_y = b.to.y - b.from.y;
-  Map m;
-  m.dir = d;
-  // The major branch of direction d runs from X(−d) to X(d) while s goes from −d to d.
-  const double x_from_unit = d > 0.0 ? x_unit_lo_ : x_unit_hi_;
-  const double x_to_unit = d > 0.0 ? x_unit_hi_ : x_unit_lo_;
-  if (!b.major && options_.minor_loops == MinorLoopLaw::kCongruent) {
-    // The major branch of direction d, shifted so that its start (the saturation point where the
-    // opposite branch ends) lies on the turning point: s runs at the major loop's rate.
-    m.s_gain = 1.0 / inverse_.by();
-    m.s_off = -d - b.from.y * m.s_gain;
-    m.kx = 1.0;
-  } else if (std::abs(span_y) > 1e-15 * inverse_.by()) {
-    m.s_gain = 2.0 * d / span_y;
-    m.s_off = -d - b.from.y * m.s_gain;
-    m.kx = (b.to.x - b.from.x) / (x_to_unit - x_from_unit);
-  } else {  // a branch of zero span: stay at its point
-    m.s_gain = 0.0;
-    m.s_off = -d;
-    m.kx = 0.0;
-  }
-  m.x_off = b.from.x - m.kx * x_from_unit;
-  // Minor loops thinner than the scaled limit cycle: a* = a·kx^p, i.e. the split weighted by
-  // kx^(p − 1) on top of the scaling (exactly 1 for the limit cycle and for p = 1).
-  const double kx_abs = std::min(1.0, std::abs(m.kx));
-  const bool scaled = options_.minor_loops == MinorLoopLaw::kScaled;
-  m.w = b.major || !scaled ? 1.0 : std::pow(kx_abs, options_.minor_split_exponent - 1.0);
-  map_ = m;
+  map_ =
+      detail::minor_branch_map(memory_.branch(), options_, {x_unit_lo_, x_unit_hi_, inverse_.by()});
   map_version_ = memory_.version();
 }
 

@@ -8,6 +8,7 @@
 #include "family/family.hpp"
 #include "hce/inverse.hpp"
 #include "hce/memory.hpp"
+#include "hce/minor_law.hpp"
 
 namespace spmscan {
 
@@ -18,39 +19,7 @@ struct HceBlockReport {
   std::uint32_t reversals = 0;     ///< turning points met (branch changes of the memory)
 };
 
-/// How a minor loop's branch follows from the limit cycle.
-enum class MinorLoopLaw : std::uint8_t {
-  /// The limit cycle scaled to the turning points (1995 Fig. 2, eq. 6; a* = a·bx*/bx): the
-  /// minor loops of a PZT scanner, whose hysteresis shrinks with the amplitude.
-  kScaled = 0,
-  /// The limit-cycle branch of the same direction translated, unscaled, so that it starts at the
-  /// turning point (Masing's rule): the congruent minor loops of a backlash (play) dominated
-  /// scanner, whose dead band keeps its width at every amplitude.
-  kCongruent = 1,
-};
-
-/// Options of the HCE of one axis.
-struct HceOptions {
-  /// p of the minor-loop split a* = a·(bx*/bx)^p. p = 1 is the 1995 rule (the limit cycle scaled
-  /// to the turning points, 1995 Fig. 2); p > 1 makes small loops thinner than that, as real PZT
-  /// (and the simulated piezo) shows — identify it from one minor loop. 0.5 … 4.
-  double minor_split_exponent = 1.0;
-  /// The minor-loop law; minor_split_exponent applies to kScaled only.
-  MinorLoopLaw minor_loops = MinorLoopLaw::kScaled;
-
-  /// The range of minor_split_exponent check_options() accepts (the one home of the bound).
-  static constexpr double kMinSplitExponent = 0.5, kMaxSplitExponent = 4.0;
-
-  friend bool operator==(const HceOptions&, const HceOptions&) = default;
-};
-
 namespace detail {
-
-/// Affine map of the current branch onto the major one: s = s_off + s_gain·y and
-/// x = x_off + kx·X(s), refreshed whenever the memory's branch changes.
-struct HceBranchMap {
-  double dir = 1, s_gain = 0, s_off = 0, kx = 1, x_off = 0, w = 1;
-};
 
 /// Everything of an HceAxis but the ownership of its branch table: trivially copyable, so
 /// that the RT thread copies it without touching a reference count (HceAxis::copy_rt).
@@ -67,9 +36,6 @@ struct HceAxisState {
 };
 
 }  // namespace detail
-
-/// Refuses options outside their ranges, naming the field bare ("minor_split_exponent").
-Result<bool> check_options(const HceOptions& options);
 
 /// Desired displacement → drive voltage for one axis, following the motion's history: each
 /// target is inverted on the branch the TurningPointMemory says it lies on. The memory begins at

@@ -9,7 +9,7 @@ namespace {
 
 // The memory's branch read back in (drive, displacement): the forward memory holds it swapped.
 MemoryBranch unswapped(const MemoryBranch& b) {
-  return {b.dir, {b.from.y, b.from.x}, {b.to.y, b.to.x}, b.major};
+  return {b.dir, {b.from.y, b.from.x}, {b.to.y, b.to.x}, b.major, b.to_saturation};
 }
 
 }  // namespace
@@ -34,6 +34,7 @@ Result<HceForward> HceForward::make(const Loop& loop, const HceOptions& options,
   const TurningPoint lower{h.y0() - h.by(), h.saturation_drive(-1.0)};
   const TurningPoint upper{h.y0() + h.by(), h.saturation_drive(1.0)};
   HceForward f(h, TurningPointMemory(lower, upper), options);
+  f.drive_span_ = upper.y - lower.y;
   if (creep) {
     auto c = CreepModel::make(*creep);
     if (!c) return c.error();

@@ -1,6 +1,7 @@
 // forward.hpp: the identified forward model — drive → displacement through the HCE's own laws.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <span>
 
@@ -35,6 +36,12 @@ class HceForward {
   std::size_t run(std::span<const double> x, std::span<double> y);
 
   const TurningPointMemory& memory() const { return memory_; }  ///< in (drive, displacement)
+  /// The relative amplitude bx*/bx of the branch the last drive lies on: its drive span over the
+  /// limit cycle's (1 on the limit cycle).
+  double branch_amplitude() const {
+    const MemoryBranch& b = memory_.branch();
+    return b.major ? 1.0 : std::abs(b.to.y - b.from.y) / drive_span_;
+  }
 
  private:
   HceForward(const HceInverse& inv, TurningPointMemory mem, const HceOptions& opt);
@@ -49,6 +56,7 @@ class HceForward {
   double u_lo_ = 0, u_hi_ = 0;  // X(−1), X(1) of the current map
   std::uint64_t map_version_ = ~0ull;
   double h_prev_ = 0.0;
+  double drive_span_ = 1.0;  // upper minus lower saturation drive
   std::optional<CreepModel> creep_;
 };
 

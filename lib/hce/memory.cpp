@@ -43,6 +43,7 @@ void TurningPointMemory::rebuild_branch() {
   branch_.from = depth_ > 0 ? stack_[static_cast<std::size_t>(depth_ - 1)] : sat_behind;
   branch_.to = depth_ > 1 ? stack_[static_cast<std::size_t>(depth_ - 2)] : sat_ahead;
   branch_.major = depth_ == 0;
+  branch_.to_saturation = depth_ == 1;
   ++version_;
 }
 

@@ -23,6 +23,9 @@ struct MemoryBranch {
   TurningPoint from{};  ///< where the branch starts
   TurningPoint to{};    ///< where it closes (a turning point, or the saturation point)
   bool major = true;    ///< true when from and to are the saturation points (the limit cycle)
+  /// True when the branch runs from a turning point to the saturation point ahead (a
+  /// first-order reversal curve: one turning point held).
+  bool to_saturation = false;
 };
 
 /// The turning-point rule of spmscan's HCE, stated:

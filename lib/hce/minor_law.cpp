@@ -103,11 +103,14 @@ HceBranchMap minor_branch_map(const MemoryBranch& b, const HceOptions& options,
   m.x_off = b.from.x - m.kx * x_from_unit;
   // Minor loops thinner than the scaled limit cycle: a* = a·kx^p, i.e. the split weighted by
   // kx^(p − 1) on top of the scaling (exactly 1 for the limit cycle and for p = 1); the table
-  // law weights it by q(kx)/kx, q = a*/a read at the loop's relative amplitude r = kx.
+  // law weights a closed minor loop's split by q(kx)/kx, q = a*/a read at the loop's relative
+  // amplitude r = kx, and a first-order reversal curve (towards the saturation point) by
+  // kx^(p − 1) as the scaled law does: the two thin differently (a near-full closed loop keeps
+  // the limit cycle's split, the reversal curve of a window does not).
   const double kx_abs = std::min(1.0, std::abs(m.kx));
   if (b.major || options.minor_loops == MinorLoopLaw::kCongruent) {
     m.w = 1.0;
-  } else if (options.minor_loops == MinorLoopLaw::kTable) {
+  } else if (options.minor_loops == MinorLoopLaw::kTable && !b.to_saturation) {
     const MinorSplitTable& t = options.split_table;
     m.w = kx_abs > 0.0 ? t.at(kx_abs) / kx_abs : t.ratio[0] / t.amplitude[0];
   } else {

@@ -18,8 +18,10 @@ enum class MinorLoopLaw : std::uint8_t {
   /// turning point (Masing's rule): the congruent minor loops of a backlash (play) dominated
   /// scanner, whose dead band keeps its width at every amplitude.
   kCongruent = 1,
-  /// The scaled branch with the split ratio a*/a read from a MinorSplitTable against the loop's
-  /// relative amplitude bx*/bx: thin small loops and near-full loops each as measured.
+  /// The scaled branch with the split ratio a*/a of a closed minor loop (between two turning
+  /// points) read from a MinorSplitTable against its relative amplitude bx*/bx, and that of a
+  /// first-order reversal curve (from a turning point to the saturation point) as kScaled's
+  /// (bx*/bx)^p: thin small loops and near-full loops each as measured.
   kTable = 2,
 };
 
@@ -53,7 +55,8 @@ struct HceOptions {
   /// to the turning points, 1995 Fig. 2); p > 1 makes small loops thinner than that, as real PZT
   /// (and the simulated piezo) shows — identify it from one minor loop. 0.5 … 4.
   double minor_split_exponent = 1.0;
-  /// The minor-loop law; minor_split_exponent applies to kScaled only, split_table to kTable.
+  /// The minor-loop law; minor_split_exponent applies to kScaled (every minor branch) and to
+  /// kTable (its first-order reversal curves), split_table to kTable's closed minor loops.
   MinorLoopLaw minor_loops = MinorLoopLaw::kScaled;
   /// The table of kTable (fit_minor_law identifies it).
   MinorSplitTable split_table{};

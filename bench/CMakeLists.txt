@@ -11,6 +11,10 @@ target_link_libraries(bench_hce_family PRIVATE spmscan_hce benchmark::benchmark
 add_executable(bench_accuracy bench_accuracy.cpp)
 target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_scan nlohmann_json::nlohmann_json)
 
+# The identified forward model predicting measured loops it was not fitted to (../shared/data/pnzt).
+add_executable(bench_predict bench_predict.cpp)
+target_link_libraries(bench_predict PRIVATE spmscan_fit nlohmann_json::nlohmann_json)
+
 # The engine's pipeline offline (bench_engine) and the running daemon's figures (bench_daemon,
 # driven by daemon_bench.sh).
 add_executable(bench_engine bench_engine.cpp bench_report.cpp)

@@ -9,6 +9,8 @@ cmake --build build-bench -j"$(nproc)" --target bench_model bench_hce_family ben
 ./build-bench/bench/bench_model --benchmark_min_time=0.05
 ./build-bench/bench/bench_hce_family --benchmark_min_time=0.05
 ./build-bench/bench/bench_accuracy ../shared/data/piezo-150V-1Hz.csv
+cmake --build build-bench -j"$(nproc)" --target bench_predict >&2
+./build-bench/bench/bench_predict ../shared/data/pnzt
 # The daemon: its pipeline offline, then the running spmscand on the null driver (≈ 3 minutes).
 cmake --build build-bench -j"$(nproc)" --target spmscand bench_engine bench_daemon >&2
 ./build-bench/bench/bench_engine --benchmark_min_time=0.05

@@ -24,7 +24,10 @@ Result<bool> check_records(std::span<const MinorRecord> records) {
     if (rec.y.size() != rec.x.size()) {
       return check::bad(at + "y", static_cast<double>(rec.y.size()), "as many points as x");
     }
-    if (rec.x.size() < 10) return check::bad(at + "x", rec.x.size(), "at least 10 points");
+    if (rec.x.size() < rec.warmup + 10) {
+      return check::bad(at + "x", static_cast<double>(rec.x.size()),
+                        "at least 10 points after the warm-up");
+    }
     if (rec.start_at != -1.0 && rec.start_at != 1.0) {
       return check::bad(at + "start_at", rec.start_at, "-1 (lower) or +1 (upper saturation)");
     }
@@ -47,6 +50,7 @@ MinorLawError replay(const HceForward& model, std::span<const MinorRecord> recor
     double s2_rec = 0.0;
     for (std::size_t i = 0; i < rec.x.size(); ++i) {
       const double d = f.step(rec.x[i]) - rec.y[i];
+      if (i < rec.warmup) continue;
       s2 += d * d;
       ++n;
       if (rec.near_full) {
@@ -59,7 +63,9 @@ MinorLawError replay(const HceForward& model, std::span<const MinorRecord> recor
         ++n_rel;
       }
     }
-    if (rec.near_full) e.near_each[k++] = std::sqrt(s2_rec / static_cast<double>(rec.x.size()));
+    if (rec.near_full) {
+      e.near_each[k++] = std::sqrt(s2_rec / static_cast<double>(rec.x.size() - rec.warmup));
+    }
   }
   const double nd = static_cast<double>(n);
   e.rms = std::sqrt(s2 / nd);
@@ -125,7 +131,8 @@ HceOptions fit_table(const Loop& loop, double p, const MinorLawError& p1,
     if (!(err(o) < before)) *v = kept;
   };
   for (int sweep = 0; sweep < 3; ++sweep) {
-    descend(&o.minor_split_exponent, kMinSplitExponent, std::max(2.0 * p, 2.0));
+    descend(&o.minor_split_exponent, kMinSplitExponent,
+            std::min(kMaxSplitExponent, std::max(2.0 * p, 2.0)));
     for (int k = kMinorTableKnots - 1; k >= 0; --k) {
       const auto i = static_cast<std::size_t>(k);
       const double r = t.amplitude[i];

@@ -19,6 +19,8 @@ struct MinorRecord {
   /// A near-full check: loops of nearly the full range (a full-range scan), whose error the
   /// chosen law must keep at p = 1's or better.
   bool near_full = false;
+  /// Leading samples driven but not scored: the history before the measured part.
+  std::size_t warmup = 0;
 };
 
 /// Near-full check records held at most.

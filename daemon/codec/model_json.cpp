@@ -15,7 +15,7 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kAxes[2] = {"x", "y"};
-constexpr const char* kLawNames[2] = {"scaled", "congruent"};  // MinorLoopLaw order
+constexpr const char* kLawNames[3] = {"scaled", "congruent", "table"};  // MinorLoopLaw order
 
 // A family loop: validated, built, and inverted once by the HCE (which refuses double and
 // triple loops and branches that are not one-to-one); its linear equivalent spans the range.
@@ -64,18 +64,69 @@ json loop_json(const LoopParams& loop, const std::optional<FamilySpec>& family) 
   return family ? to_json(*family) : to_json(loop);
 }
 
+namespace {
+
+// The table law's {"amplitude": [r…], "ratio": [q…]} (lib/hce/minor_law.hpp MinorSplitTable).
+void read_split_table(const json& j, const std::string& path, MinorSplitTable& out) {
+  if (!j.is_object()) refuse(path, j, "an object {amplitude, ratio}", "wrong type");
+  Fields f(j, path);
+  MinorSplitTable t;
+  const char* names[2] = {"amplitude", "ratio"};
+  std::array<double, MinorSplitTable::kMaxKnots>* dest[2] = {&t.amplitude, &t.ratio};
+  for (int m = 0; m < 2; ++m) {
+    const json& a = config::required(f, names[m], "an array of 1 … 8 numbers");
+    const std::string at = f.path(names[m]);
+    if (!a.is_array() || a.empty() || a.size() > MinorSplitTable::kMaxKnots) {
+      refuse(at, a, "an array of 1 … 8 numbers", "wrong type or length");
+    }
+    if (m == 1 && static_cast<int>(a.size()) != t.knots) {
+      refuse(at, a, "as many ratios as amplitudes", "length differs");
+    }
+    t.knots = static_cast<int>(a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (!a[k].is_number()) refuse(at + "/" + std::to_string(k), a[k], "a number", "wrong type");
+      (*dest[m])[k] = a[k].get<double>();
+    }
+  }
+  f.finish();
+  if (auto ok = check_table(t, path, true); !ok) throw config::FieldError{ok.error()};
+  out = t;
+}
+
+json split_table_json(const MinorSplitTable& t) {
+  json a = json::array(), r = json::array();
+  for (int k = 0; k < t.knots; ++k) {
+    a.push_back(t.amplitude[static_cast<std::size_t>(k)]);
+    r.push_back(t.ratio[static_cast<std::size_t>(k)]);
+  }
+  return {{"amplitude", a}, {"ratio", r}};
+}
+
+}  // namespace
+
 void read_minor_loop(const json& j, const std::string& path, HceOptions& out) {
-  if (!j.is_object()) refuse(path, j, "an object {law, p}", "wrong type");
+  if (!j.is_object()) refuse(path, j, "an object {law, p, table}", "wrong type");
   Fields f(j, path);
   std::string law = kLawNames[static_cast<int>(out.minor_loops)];
-  f.string("law", law, {kLawNames[0], kLawNames[1]});
-  out.minor_loops = law == kLawNames[1] ? MinorLoopLaw::kCongruent : MinorLoopLaw::kScaled;
+  f.string("law", law, {kLawNames[0], kLawNames[1], kLawNames[2]});
+  out.minor_loops = law == kLawNames[1]   ? MinorLoopLaw::kCongruent
+                    : law == kLawNames[2] ? MinorLoopLaw::kTable
+                                          : MinorLoopLaw::kScaled;
   f.number("p", out.minor_split_exponent, kMinSplitExponent, kMaxSplitExponent);
+  if (const json* t = f.get("table"); t != nullptr && !t->is_null()) {
+    read_split_table(*t, f.path("table"), out.split_table);
+  }
+  if (out.minor_loops == MinorLoopLaw::kTable && out.split_table.knots == 0) {
+    refuse(f.path("table"), j.value("table", json()), "a table {amplitude, ratio}",
+           "the table law needs its table");
+  }
   f.finish();
 }
 
 json minor_loop_json(const HceOptions& o) {
-  return {{"law", kLawNames[static_cast<int>(o.minor_loops)]}, {"p", o.minor_split_exponent}};
+  json j{{"law", kLawNames[static_cast<int>(o.minor_loops)]}, {"p", o.minor_split_exponent}};
+  if (o.split_table.knots > 0) j["table"] = split_table_json(o.split_table);  // when there is one
+  return j;
 }
 
 namespace {

@@ -34,10 +34,11 @@ AxisLoop read_loop(const nlohmann::json& j, const std::string& path);
 /// The loop object: the family form when `family` is set, else the plain one.
 nlohmann::json loop_json(const LoopParams& loop, const std::optional<FamilySpec>& family);
 
-/// A minor-loop law {"law": "scaled" | "congruent", "p": 0.5 … 4} (p: the scaled law's
-/// exponent, kept but unused by the congruent law).
+/// A minor-loop law {"law": "scaled" | "congruent" | "table", "p": 0.5 … 4, "table": {amplitude,
+/// ratio}} (p: the scaled law's exponent, kept but unused by the congruent law; table: the table
+/// law's, required by it, written only when set).
 void read_minor_loop(const nlohmann::json& j, const std::string& path, HceOptions& out);
-nlohmann::json minor_loop_json(const HceOptions& o);  ///< {"law", "p"}
+nlohmann::json minor_loop_json(const HceOptions& o);  ///< {"law", "p"[, "table"]}
 
 /// A model profile: x, y (loop objects), minor_loops {x, y}, minor_split_exponent (p of both
 /// axes; reads back as X's), description, creep (reserved: null or absent only).

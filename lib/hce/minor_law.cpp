@@ -32,24 +32,28 @@ double MinorSplitTable::at(double r) const {
   return ratio[l] + t * (1.0 - ratio[l]);  // towards the limit cycle (1, 1)
 }
 
-Result<bool> check_table(const MinorSplitTable& t) {
+Result<bool> check_table(const MinorSplitTable& t, const std::string& path, bool json_pointer) {
+  auto name = [&](const char* member, int k) {
+    const std::string i = std::to_string(k);
+    return json_pointer ? path + "/" + member + "/" + i : path + "." + member + "[" + i + "]";
+  };
   if (t.knots < 1 || t.knots > MinorSplitTable::kMaxKnots) {
-    return check::bad("split_table.knots", t.knots, "1 … 8");
+    return check::bad(json_pointer ? path + "/amplitude" : path + ".knots", t.knots,
+                      "1 … 8 knots");
   }
   for (int k = 0; k < t.knots; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const std::string at = "[" + std::to_string(k) + "]";
     const double lo_r = k == 0 ? MinorSplitTable::kMinAmplitude : t.amplitude[i - 1];
     if (!(t.amplitude[i] >= lo_r && t.amplitude[i] <= 1.0 &&
           (k == 0 || t.amplitude[i] > t.amplitude[i - 1]))) {
-      return check::bad("split_table.amplitude" + at, t.amplitude[i],
+      return check::bad(name("amplitude", k), t.amplitude[i],
                         "increasing, within 0.001 … 1 (bx*/bx)");
     }
-    const double lo =
-        std::max(MinorSplitTable::min_ratio(t.amplitude[i]), k == 0 ? 0.0 : t.ratio[i - 1]);
+    const double lo = std::max(MinorSplitTable::min_ratio(t.amplitude[i]),
+                               k == 0 ? 0.0 : t.ratio[i - 1]);
     const double hi = MinorSplitTable::max_ratio(t.amplitude[i]);
     if (!(t.ratio[i] >= lo && t.ratio[i] <= hi)) {
-      return check::bad("split_table.ratio" + at, t.ratio[i],
+      return check::bad(name("ratio", k), t.ratio[i],
                         "non-decreasing, within r^4 … r^0.5 of its amplitude r (here " +
                             std::to_string(lo) + " … " + std::to_string(hi) + ")");
     }

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "hce/memory.hpp"
 #include "model/result.hpp"
@@ -71,8 +72,10 @@ struct HceOptions {
 /// Refuses options outside their ranges, naming the field bare ("minor_split_exponent",
 /// "split_table.ratio[2]").
 Result<bool> check_options(const HceOptions& options);
-/// Refuses a table whose knots are out of order or whose ratios leave their bounds.
-Result<bool> check_table(const MinorSplitTable& t);
+/// Refuses a table whose knots are out of order or whose ratios leave their bounds, naming the
+/// member under `path`: "split_table.ratio[2]", or with json_pointer "<path>/ratio/2".
+Result<bool> check_table(const MinorSplitTable& t, const std::string& path = "split_table",
+                         bool json_pointer = false);
 
 namespace detail {
 

@@ -36,7 +36,10 @@ TEST(ProfileSchema, MembersAndBoundsAreTheCodes) {
   std::set<std::string> members = keys(written);
   members.insert("creep");  // reserved: accepted as null, never written
   EXPECT_EQ(keys(defs["profile"]["properties"]), members);
-  EXPECT_EQ(keys(defs["minorLoop"]["properties"]), keys(written["minor_loops"]["x"]));
+  HceOptions with_table{.minor_loops = MinorLoopLaw::kTable};  // the only law writing "table"
+  with_table.split_table.knots = 1;
+  with_table.split_table.amplitude[0] = with_table.split_table.ratio[0] = 0.5;
+  EXPECT_EQ(keys(defs["minorLoop"]["properties"]), keys(api::minor_loop_json(with_table)));
   const json& p = defs["minorLoop"]["properties"]["p"];
   EXPECT_EQ(p["minimum"].get<double>(), api::kMinSplitExponent);
   EXPECT_EQ(p["maximum"].get<double>(), api::kMaxSplitExponent);
@@ -45,8 +48,8 @@ TEST(ProfileSchema, MembersAndBoundsAreTheCodes) {
   EXPECT_EQ(legacy["maximum"].get<double>(), api::kMaxSplitExponent);
   // The law names are what read_minor_loop takes and minor_loop_json writes.
   std::set<std::string> laws;
-  for (MinorLoopLaw law : {MinorLoopLaw::kScaled, MinorLoopLaw::kCongruent}) {
-    HceOptions o;
+  for (MinorLoopLaw law : {MinorLoopLaw::kScaled, MinorLoopLaw::kCongruent, MinorLoopLaw::kTable}) {
+    HceOptions o = with_table;
     o.minor_loops = law;
     laws.insert(api::minor_loop_json(o)["law"].get<std::string>());
     HceOptions back;

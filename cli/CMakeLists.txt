@@ -17,6 +17,7 @@ add_executable(spmscan
   loop_compensate.cpp
   loop_families.cpp
   loop_fit.cpp
+  loop_predict.cpp
   loop_plot.cpp
   loop_props.cpp
   loop_sample.cpp

@@ -18,6 +18,8 @@ void add_loop_plot(CLI::App& loop, const LoopArgs& args);
 void add_loop_fit(CLI::App& loop, const LoopArgs& args);
 /// `spmscan loop compensate`: drive voltages for a trajectory through the HCE, as CSV.
 void add_loop_compensate(CLI::App& loop, const LoopArgs& args);
+/// `spmscan loop predict`: the forward model's displacement for a recorded drive, as CSV.
+void add_loop_predict(CLI::App& loop, const LoopArgs& args);
 /// `spmscan loop families`: the family registry as a Markdown table, JSON or JSON Schema.
 void add_loop_families(CLI::App& loop);
 

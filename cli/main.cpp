@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
   spmscan::cli::add_loop_plot(*loop, args);
   spmscan::cli::add_loop_fit(*loop, args);
   spmscan::cli::add_loop_compensate(*loop, args);
+  spmscan::cli::add_loop_predict(*loop, args);
   spmscan::cli::add_loop_families(*loop);
   loop->footer(kLoopFooter);  // set after the subcommands, which would inherit it
 

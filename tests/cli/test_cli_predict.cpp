@@ -46,23 +46,26 @@ TEST_F(CliPredict, PredictionOfTheCompensatedDriveIsTheTarget) {
     }
     at = to;
   }
-  const Outcome c = run({"loop", "compensate", "--params", pf.string(), write("t.txt", traj).string()});
+  const Outcome c =
+      run({"loop", "compensate", "--params", pf.string(), write("t.txt", traj).string()});
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  const auto drives = write("drive.csv", c.out);  // y_target,x_drive,status
-  const Outcome p = run({"loop", "predict", "--params", pf.string(), "--x-col", "2", drives.string()});
+  std::string header, x_text = "x\n";
+  for (const auto& row : csv_rows(c.out, &header))  // y_target,x_drive,status → x
+    x_text += std::to_string(row.at(1)) + "\n";
+  const auto drives = write("drive.csv", x_text);
+  const Outcome p = run({"loop", "predict", "--params", pf.string(), drives.string()});
   ASSERT_EQ(p.exit_code, 0) << p.err;
-  std::string header;
   const auto rows = csv_rows(p.out, &header);
   EXPECT_EQ(header, "x_drive,y_predicted");
   ASSERT_EQ(rows.size(), y.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < rows.size(); ++i)
     worst = std::max(worst, std::abs(rows[i].at(1) - y[i]));
-  EXPECT_LT(worst, 1e-3);  // nm (the CSV's printed digits)
+  EXPECT_LT(worst, 1e-3);  // nm (std::to_string keeps 6 decimals of the drive)
 
-  const Outcome t = run({"loop", "predict", "--params", pf.string(), "--x-col", "2", "--minor-law",
-                         "table", "--p", "1.5", "--table-amplitude", "0.1,0.3,0.8", "--table-ratio",
-                         "0.05,0.2,0.8", drives});
+  const Outcome t =
+      run({"loop", "predict", "--params", pf.string(), "--minor-law", "table", "--p", "1.5",
+           "--table-amplitude", "0.1,0.3,0.8", "--table-ratio", "0.05,0.2,0.8", drives});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto trows = csv_rows(t.out, &header);
   ASSERT_EQ(trows.size(), y.size());

@@ -13,6 +13,10 @@ target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_sca
 add_executable(bench_identify bench_identify.cpp)
 target_link_libraries(bench_identify PRIVATE spmscan_calib spmscan_sim nlohmann_json::nlohmann_json)
 
+# The identified forward model predicting measured loops it was not fitted to (../shared/data/pnzt).
+add_executable(bench_predict bench_predict.cpp)
+target_link_libraries(bench_predict PRIVATE spmscan_fit nlohmann_json::nlohmann_json)
+
 # The engine's pipeline offline (bench_engine) and the running daemon's figures (bench_daemon,
 # driven by daemon_bench.sh).
 add_executable(bench_engine bench_engine.cpp bench_report.cpp)

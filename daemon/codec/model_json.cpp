@@ -3,6 +3,7 @@
 
 #include "codec/fields.hpp"
 #include "hce/axis.hpp"
+#include "hce/creep.hpp"
 #include "model/loop.hpp"
 #include "schema/loop_json.hpp"
 
@@ -16,6 +17,7 @@ namespace {
 
 constexpr const char* kAxes[2] = {"x", "y"};
 constexpr const char* kLawNames[2] = {"scaled", "congruent"};  // MinorLoopLaw order
+constexpr const char* kCreepLawNames[1] = {"log"};             // engine::CreepLaw order
 
 // A family loop: validated, built, and inverted once by the HCE (which refuses double and
 // triple loops and branches that are not one-to-one); its linear equivalent spans the range.
@@ -78,11 +80,51 @@ json minor_loop_json(const HceOptions& o) {
   return {{"law", kLawNames[static_cast<int>(o.minor_loops)]}, {"p", o.minor_split_exponent}};
 }
 
+void read_creep_axis(const json& j, const std::string& path,
+                     std::optional<engine::CreepSettings>& out) {
+  if (j.is_null()) {
+    out.reset();
+    return;
+  }
+  if (!j.is_object())
+    refuse(path, j, "null (off) or an object {law, gamma_per_decade, t0_s, horizon_s}",
+           "wrong type");
+  engine::CreepSettings c = out.value_or(engine::CreepSettings{});
+  Fields f(j, path);
+  std::string law = kCreepLawNames[static_cast<int>(c.law)];
+  f.string("law", law, {kCreepLawNames[0]});
+  c.law = engine::CreepLaw::kLog;
+  f.number("gamma_per_decade", c.gamma_per_decade, kMinCreepGamma, kMaxCreepGamma);
+  f.number("t0_s", c.t0_s, kMinCreepT0, kMaxCreepT0, "s");
+  f.number("horizon_s", c.horizon_s, kMinCreepHorizon, kMaxCreepHorizon, "s");
+  f.finish();
+  // The cross-field rule and anything else CreepModel refuses, at its member's path.
+  CreepParams p;
+  p.gamma_per_decade = c.gamma_per_decade;
+  p.t0_s = c.t0_s;
+  p.horizon_s = c.horizon_s;
+  if (auto m = CreepModel::make(p); !m) {
+    ParamError e = m.error();
+    e.field = config::child_path(path, e.field);
+    throw config::FieldError{e};
+  }
+  out = c;
+}
+
+json creep_axis_json(const std::optional<engine::CreepSettings>& c) {
+  if (!c) return nullptr;
+  return {{"law", kCreepLawNames[static_cast<int>(c->law)]},
+          {"gamma_per_decade", c->gamma_per_decade},
+          {"t0_s", c->t0_s},
+          {"horizon_s", c->horizon_s}};
+}
+
 namespace {
 
 // The members a profile and the model share: x, y, minor_split_exponent, minor_loops, creep.
 void read_axes(Fields& f, std::array<LoopParams, 2>& loops,
-               std::array<std::optional<FamilySpec>, 2>& families, std::array<HceOptions, 2>& hce) {
+               std::array<std::optional<FamilySpec>, 2>& families, std::array<HceOptions, 2>& hce,
+               std::array<std::optional<engine::CreepSettings>, 2>& creep) {
   for (int i = 0; i < 2; ++i) {
     if (const json* v = f.get(kAxes[i])) {
       AxisLoop a = read_loop(*v, f.path(kAxes[i]));
@@ -102,49 +144,59 @@ void read_axes(Fields& f, std::array<LoopParams, 2>& loops,
     }
     mf.finish();
   }
-  if (const json* c = f.get("creep"); c != nullptr && !c->is_null()) {
-    refuse(f.path("creep"), *c, "null or absent",
-           "reserved for the creep parameters of a later issue (docs/loop-schema.md)");
+  if (const json* c = f.get("creep")) {  // null: both axes off; else per axis, absent unchanged
+    if (c->is_null()) {
+      creep = {};
+    } else {
+      if (!c->is_object()) refuse(f.path("creep"), *c, "null or an object {x, y}", "wrong type");
+      Fields cf(*c, f.path("creep"));
+      for (int i = 0; i < 2; ++i) {
+        if (const json* v = cf.get(kAxes[i])) read_creep_axis(*v, cf.path(kAxes[i]), creep[i]);
+      }
+      cf.finish();
+    }
   }
 }
 
 json axes_json(const std::array<LoopParams, 2>& loops,
                const std::array<std::optional<FamilySpec>, 2>& families,
-               const std::array<HceOptions, 2>& hce) {
+               const std::array<HceOptions, 2>& hce,
+               const std::array<std::optional<engine::CreepSettings>, 2>& creep) {
   return {{"x", loop_json(loops[0], families[0])},
           {"y", loop_json(loops[1], families[1])},
           {"minor_loops", {{"x", minor_loop_json(hce[0])}, {"y", minor_loop_json(hce[1])}}},
-          {"minor_split_exponent", hce[0].minor_split_exponent}};
+          {"minor_split_exponent", hce[0].minor_split_exponent},
+          {"creep", {{"x", creep_axis_json(creep[0])}, {"y", creep_axis_json(creep[1])}}}};
 }
 
 }  // namespace
 
 void read_profile(const json& j, const std::string& path, config::ModelProfile& out) {
   Fields f(j, path);
-  read_axes(f, out.loops, out.families, out.hce);
+  read_axes(f, out.loops, out.families, out.hce, out.creep);
   f.string("description", out.description);
   f.finish();
 }
 
 json profile_json(const config::ModelProfile& p) {
-  json j = axes_json(p.loops, p.families, p.hce);
+  json j = axes_json(p.loops, p.families, p.hce, p.creep);
   j["description"] = p.description;
   return j;
 }
 
 void read_model(const json& j, const std::string& path, engine::Settings& out) {
   Fields f(j, path);
-  read_axes(f, out.loops, out.families, out.hce);
+  read_axes(f, out.loops, out.families, out.hce, out.creep);
   f.boolean("hce_enabled", out.hce_enabled);
   f.finish();
 }
 
 json model_patch(const engine::Settings& s) {
-  return axes_json(s.loops, s.families, s.hce);
+  return axes_json(s.loops, s.families, s.hce, s.creep);
 }
 
 json model_json(const engine::Settings& s) {
-  json j = axes_json(s.loops, s.families, s.hce);
+  json j = axes_json(s.loops, s.families, s.hce, s.creep);
   j["hce_enabled"] = s.hce_enabled;
   j["profile"] = s.profile;
   return j;

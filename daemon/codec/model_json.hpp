@@ -19,6 +19,12 @@ namespace spmscan::api {
 inline constexpr double kMinSplitExponent = HceOptions::kMinSplitExponent;
 inline constexpr double kMaxSplitExponent = HceOptions::kMaxSplitExponent;
 
+/// Creep law bounds: CreepModel::make's (lib/hce/creep.cpp), which the reader also calls, so
+/// that its cross-field rule horizon_s ≥ 10·t0_s is refused at the member's path too.
+inline constexpr double kMinCreepGamma = 0.0, kMaxCreepGamma = 0.2;       ///< per decade
+inline constexpr double kMinCreepT0 = 1e-4, kMaxCreepT0 = 10.0;           ///< s
+inline constexpr double kMinCreepHorizon = 1e-3, kMaxCreepHorizon = 1e6;  ///< s (≥ 10·t0_s)
+
 /// One axis's loop as the daemon holds it: a smooth loop, or a family loop plus its linear
 /// equivalent (x0, y0 ± bx, by spanning the branch table's compensable range).
 struct AxisLoop {
@@ -39,17 +45,26 @@ nlohmann::json loop_json(const LoopParams& loop, const std::optional<FamilySpec>
 void read_minor_loop(const nlohmann::json& j, const std::string& path, HceOptions& out);
 nlohmann::json minor_loop_json(const HceOptions& o);  ///< {"law", "p"}
 
+/// One axis's creep law: null (off) or {"law": "log", "gamma_per_decade", "t0_s", "horizon_s"}
+/// (absent members keep the axis's present values, or the defaults when it was off). The law
+/// names the other members, so that a bank of modes ("law": "modes", "tau_s", "weight") can be
+/// added beside it.
+void read_creep_axis(const nlohmann::json& j, const std::string& path,
+                     std::optional<engine::CreepSettings>& out);
+nlohmann::json creep_axis_json(
+    const std::optional<engine::CreepSettings>& c);  ///< null or {law, …}
+
 /// A model profile: x, y (loop objects), minor_loops {x, y}, minor_split_exponent (p of both
-/// axes; reads back as X's), description, creep (reserved: null or absent only).
+/// axes; reads back as X's), creep {x, y} (null: both off), description.
 void read_profile(const nlohmann::json& j, const std::string& path, config::ModelProfile& out);
 nlohmann::json profile_json(const config::ModelProfile& p);  ///< the profile object
 
 /// The model in use: the profile's members (no description) and hce_enabled.
 void read_model(const nlohmann::json& j, const std::string& path, engine::Settings& out);
-/// The model object: x, y, minor_loops, minor_split_exponent, hce_enabled, profile.
+/// The model object: x, y, minor_loops, minor_split_exponent, creep, hce_enabled, profile.
 nlohmann::json model_json(const engine::Settings& s);
 /// What tunables.json's "model" holds after a model change: x, y, minor_loops,
-/// minor_split_exponent (read back by read_model).
+/// minor_split_exponent, creep (read back by read_model).
 nlohmann::json model_patch(const engine::Settings& s);
 
 }  // namespace spmscan::api

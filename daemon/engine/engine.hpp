@@ -29,7 +29,6 @@ struct RtReport {
   std::string memory_reason;  ///< empty when granted
 };
 
-
 /// The engine. All public methods are called from non-RT threads (the API thread); they never
 /// wait for the RT thread. A rejected call changes nothing.
 class Engine {

@@ -36,7 +36,7 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
       wcfg_(initial.window.config()),
       win_(initial.window),
       win_prev_(initial.window) {
-  for (auto* b : {&u_, &v_, &tx_, &ty_, &cx_, &cy_, &lx_, &ly_, &px_, &py_})
+  for (auto* b : {&u_, &v_, &tx_, &ty_, &cx_, &cy_, &lx_, &ly_, &px_, &py_, &hx_, &hy_})
     b->assign(cap_, 0.0);
   for (auto& b : volts_)
     b.assign(cap_, 0.0);
@@ -48,6 +48,12 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
     out_[c] = l.park_V;
     lo_[c] = l.min_V;
     hi_[c] = l.max_V;
+  }
+  for (int i = 0; i < 2; ++i) {  // at rest where the park drive puts the axis
+    const LinearGain& g = initial.linear[i];
+    creep_[i].take(initial.creep[i], initial.settings.creep[i]);
+    creep_[i].rest_at(
+        std::clamp(g.y0 + (out_[i] - g.x0) / g.v_per_nm, hce_[i].y_min(), hce_[i].y_max()));
   }
   blend_ = initial.settings.hce_enabled ? 1.0 : 0.0;
   drift_generation_ = initial.drift_generation;
@@ -194,9 +200,29 @@ void Renderer::start_correction() {
     hce_[i].copy_rt(snap_->hce[i], &tables_[i]);
     corr_[i] = snap_->correction;
     corr_[i].start(hce_[i], out_[i], -1.0);
+    creep_[i].take(snap_->creep[i], snap_->settings.creep[i]);
+    corr_x0_[i] = out_[i];
+    corr_xsat_[i] = hce_[i].inverse().saturation_drive(-1.0);
+    corr_h0_[i] = creep_[i].h();
   }
   memory_valid_ = false;
   set_state(State::kCorrecting);
+}
+
+// At a frame's end (the block ended there): the error the open minor loops leave (1995 end of
+// §III), the larger of the two axes; over correction.max_error_nm, the compulsory correction
+// runs now, between frames, and the scan goes on with the next frame after its approach.
+void Renderer::frame_end(std::uint64_t next_sample) {
+  frame_ended_ = false;
+  double est = 0.0;
+  for (int i = 0; i < 2; ++i)
+    est = std::max(est, correction_error_estimate(hce_[i], snap_->settings.correction));
+  status_.correction_estimate_nm = est;
+  const double max = snap_->settings.correction_max_error_nm;
+  if (!(max > 0.0 && est > max) || state_ != State::kScanning) return;
+  ++status_.frame_corrections;
+  status_.frame_correction_sample = next_sample;
+  start_correction();
 }
 
 void Renderer::start_approach() {
@@ -309,11 +335,47 @@ void Renderer::fill_const(std::span<double> v, double x) {
   std::fill(v.begin(), v.end(), x);
 }
 
+// The HCE's input of one axis: the targets through the creep inverse (tx_/ty_ when it is off).
+const double* Renderer::creep_inverse(int axis, std::size_t n) {
+  const double* t = axis == 0 ? tx_.data() : ty_.data();
+  CreepStage& c = creep_[axis];
+  if (!c.on()) {
+    if (n > 0) c.follow(t[n - 1], n);
+    return t;
+  }
+  double* h = axis == 0 ? hx_.data() : hy_.data();
+  status_.creep_held_samples +=
+      c.compensate({t, n}, {h, n}, hce_[axis].y_min(), hce_[axis].y_max());
+  return h;
+}
+
+// Outside the drive states the creep model follows the displacement the outputs cause: the
+// correction's ramp from where the axis was towards the saturation point (as a fraction of its
+// drive), else the output's change through the linear gain; a paused axis holds.
+void Renderer::follow_creep(State rendering, std::size_t n) {
+  if (driving(rendering) || n == 0) return;
+  for (int i = 0; i < 2; ++i) {
+    CreepStage& c = creep_[i];
+    const HceAxis& a = hce_[i];
+    double h = c.h();
+    if (rendering == State::kCorrecting) {
+      const double span = corr_xsat_[i] - corr_x0_[i];
+      const double f = span == 0.0 ? 1.0 : std::clamp((out_[i] - corr_x0_[i]) / span, 0.0, 1.0);
+      h = corr_h0_[i] + f * (a.y_min() - corr_h0_[i]);
+    } else {
+      h += (out_[i] - out_before_[i]) / snap_->linear[i].v_per_nm;
+    }
+    c.follow(std::clamp(h, a.y_min(), a.y_max()), n);
+  }
+}
+
 void Renderer::drive_xy(std::size_t n, double* hce_clamps) {
   const Snapshot& s = *snap_;
   const std::uint64_t t0 = stamp();
-  const HceBlockReport rx = hce_[0].drive_block({tx_.data(), n}, {cx_.data(), n});
-  const HceBlockReport ry = hce_[1].drive_block({ty_.data(), n}, {cy_.data(), n});
+  const double* hx = creep_inverse(0, n);
+  const double* hy = creep_inverse(1, n);
+  const HceBlockReport rx = hce_[0].drive_block({hx, n}, {cx_.data(), n});
+  const HceBlockReport ry = hce_[1].drive_block({hy, n}, {cy_.data(), n});
   const double target = s.settings.hce_enabled ? 1.0 : 0.0;
   if (blend_ == 1.0 && target == 1.0) {  // settled on the compensated drive
     compensated_drive(s.linear[0], {tx_.data(), n}, {cx_.data(), n}, {volts_[0].data(), n});
@@ -333,10 +395,15 @@ void Renderer::drive_xy(std::size_t n, double* hce_clamps) {
 std::size_t Renderer::render_scan(std::size_t n) {
   const std::uint64_t t0 = stamp();
   const std::uint64_t frame = tstate_.frame;
+  if (snap_->settings.correction_max_error_nm > 0.0) {  // a block ends at the frame's end
+    const std::uint64_t left = traj_.frame_samples() - traj_.frame_offset(tstate_);
+    if (left > 0 && left < n) n = static_cast<std::size_t>(left);
+  }
   const std::size_t got = traj_.fill(tstate_, {u_.data(), n}, {v_.data(), n}, {tags_.data(), n});
   if (tstate_.frame != frame) {
     status_.frame += tstate_.frame - frame;
     event(Event::Kind::kFrameDone);
+    frame_ended_ = true;
   }
   const std::uint64_t t1 = stamp();
   stage(&StageTimes::trajectory_ns, t0, t1);
@@ -500,6 +567,7 @@ void Renderer::publish_status() {
   status_.target_y_nm = target_.y;
   status_.parked = at_park();
   status_.memory_valid = memory_valid_;
+  status_.creep_nm = {creep_[0].creep(), creep_[1].creep()};
 }
 
 std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
@@ -513,9 +581,11 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
   double hce_clamps = 0;
   n = render_state(rendering, n, &hce_clamps);
   end_state(rendering);
+  if (rendering == State::kScanning && frame_ended_) frame_end(sample_ + n);
   // A parking block keeps the amplifier on unless it starts parked already.
   const bool parked_before = at_park();
   const std::uint32_t clamped = limit_outputs(n);
+  follow_creep(rendering, n);
   enable_ = state_ != State::kIdle && state_ != State::kFault &&
             !(state_ == State::kParking && parked_before);
   fill_block(n, block);

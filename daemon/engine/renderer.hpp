@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "drivers/driver.hpp"
+#include "engine/creep_stage.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
 #include "engine/types.hpp"
@@ -69,10 +70,13 @@ class Renderer {
   void event(Event::Kind k);
   void start_correction();
   void start_approach();
+  void frame_end(std::uint64_t next_sample);
   bool start_move();
   void update_limits(double dt);
   void update_window(double dt);
   void drive_xy(std::size_t n, double* hce_clamps);
+  const double* creep_inverse(int axis, std::size_t n);
+  void follow_creep(State rendering, std::size_t n);
   void fill_const(std::span<double> v, double x);
   void hold(std::size_t n, const std::array<double, 3>& volts);
   std::size_t render_state(State rendering, std::size_t n, double* hce_clamps);
@@ -92,7 +96,7 @@ class Renderer {
   double fs_;
   const Snapshot* snap_;
   std::size_t cap_;
-  std::vector<double> u_, v_, tx_, ty_, cx_, cy_, lx_, ly_, px_, py_;
+  std::vector<double> u_, v_, tx_, ty_, cx_, cy_, lx_, ly_, px_, py_, hx_, hy_;
   std::array<std::vector<double>, 3> volts_;
   std::vector<RasterTag> tags_;
 
@@ -101,6 +105,7 @@ class Renderer {
   bool memory_valid_ = false;
   bool resumable_ = false;  // paused within a scan (not after a move)
   bool move_pending_ = false;
+  bool frame_ended_ = false;  // the last scan block ended a frame
   MoveRequest move_req_{};
   std::optional<PointMove> move_;
   std::uint64_t move_index_ = 0;
@@ -108,6 +113,8 @@ class Renderer {
   std::array<HceAxis, 2> hce_;       // RT copies (HceAxis::copy_rt) of the snapshot's axes…
   std::vector<BranchTable> tables_;  // …viewing these tables when tabulated
   std::array<CompulsoryCorrection, 2> corr_;
+  std::array<CreepStage, 2> creep_;  // X, Y creep feed-forward, stepped every sample
+  std::array<double, 2> corr_x0_{}, corr_xsat_{}, corr_h0_{};  // correction: drive from, to; h from
   Trajectory traj_;
   TrajectoryState tstate_{};
   double approach_f_ = 0, approach_step_ = 0;

@@ -11,6 +11,7 @@
 #include "hce/correction.hpp"
 #include "model/loop_params.hpp"
 #include "scan/drift.hpp"
+#include "scan/thermal.hpp"
 #include "scan/trajectory.hpp"
 #include "scan/window.hpp"
 
@@ -52,6 +53,22 @@ struct Limits {
   double rotation_slew_rad_s = 1.0;        ///< window rotation changes, rad/s
 };
 
+/// The law of an axis's creep feed-forward (docs/loop-schema.md "creep"). Only the logarithmic
+/// law today; a bank of modes (τ_k, w_k) is the next member of this enum and of CreepSettings.
+enum class CreepLaw : std::uint8_t {
+  kLog,  ///< Δy·(1 + γ·log10(1 + t/t0)) after a step Δy (lib/hce/creep.hpp CreepParams)
+};
+
+/// One axis's creep feed-forward as the profile gives it; validated by CreepModel::make.
+struct CreepSettings {
+  CreepLaw law = CreepLaw::kLog;    ///< which law the members below parameterize
+  double gamma_per_decade = 0.015;  ///< γ, relative growth per decade of time
+  double t0_s = 0.1;                ///< t0, the time scale of the log law (s)
+  double horizon_s = 3600.0;        ///< memory: beyond it creep saturates (s)
+
+  friend bool operator==(const CreepSettings&, const CreepSettings&) = default;
+};
+
 /// Everything a client may tune: frame, mode, window, model, drift, limits. The API thread
 /// validates a whole Settings into a Snapshot before the engine sees it.
 struct Settings {
@@ -64,11 +81,19 @@ struct Settings {
   /// compensable range, and the gain driven with the HCE off).
   std::array<std::optional<FamilySpec>, 2> families{};
   std::array<HceOptions, 2> hce{};  ///< X and Y minor-loop law and split exponent p
-  bool hce_enabled = true;          ///< compensate (true) or drive the linear gain by/bx
-  UserDriftConfig drift{};          ///< user drift: velocity and/or time table
-  Limits limits{};                  ///< output and slew limits
-  CorrectionParams correction{};    ///< compulsory correction before each scan
-                                    ///< (correction.sample_rate_hz = the engine's rate)
+  /// X and Y creep feed-forward, applied to the targets before the HCE; nullopt: off.
+  std::array<std::optional<CreepSettings>, 2> creep{};
+  bool hce_enabled = true;        ///< compensate (true) or drive the linear gain by/bx
+  UserDriftConfig drift{};        ///< user drift: velocity and/or time table
+  Limits limits{};                ///< output and slew limits
+  CorrectionParams correction{};  ///< compulsory correction before each scan
+                                  ///< (correction.sample_rate_hz = the engine's rate)
+  /// correction.max_error_nm: a correction between frames when the estimated error of the open
+  /// minor loops (correction_error_estimate) of either axis exceeds it at a frame's end; 0 = off.
+  double correction_max_error_nm = 0.0;
+  /// The self-heating estimate (1995:28, 1995:46) fed from the engine's drive; off while
+  /// joule_per_v_nm = 0 on both axes.
+  ThermalConfig thermal{};
   double z_volts_per_nm = 1.0;      ///< Z drive per nm of the plane term (−1000 … 1000)
   std::string profile = "default";  ///< name of the model profile in use
 };

@@ -57,6 +57,37 @@ std::uint32_t line_samples(const Trajectory& t) {
   return static_cast<std::uint32_t>(std::clamp<std::uint64_t>(per_line, 1, 1u << 30));
 }
 
+// The creep feed-forward of both axes at the engine's rate, at rest at 0 (the renderer puts it
+// where the axis is); errors under "model.creep.x.…".
+Result<bool> build_creep(const Settings& s, double rate_hz, Snapshot* snap) {
+  for (int i = 0; i < 2; ++i) {
+    if (!s.creep[i]) continue;
+    const CreepSettings& c = *s.creep[i];
+    CreepParams p;
+    p.gamma_per_decade = c.gamma_per_decade;
+    p.t0_s = c.t0_s;
+    p.horizon_s = c.horizon_s;
+    p.sample_rate_hz = rate_hz;
+    auto m = CreepModel::make(p);
+    if (!m) return under(std::string("model.creep.") + kChannelNames[i], m.error());
+    CreepModel model = m.value();
+    model.reset(0.0);
+    snap->creep[i] = model;
+  }
+  return true;
+}
+
+// The self-heating estimate, when either axis has a heat coefficient; errors under "thermal.".
+Result<bool> build_thermal(const Settings& s, Snapshot* snap) {
+  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= 1e6))
+    return bad("correction.max_error_nm", s.correction_max_error_nm, "0 (off) … 1e6 nm");
+  auto th = ThermalModel::make(s.thermal);
+  if (!th) return under("thermal", th.error());
+  if (s.thermal.x.joule_per_v_nm > 0.0 || s.thermal.y.joule_per_v_nm > 0.0)
+    snap->thermal = th.value();
+  return true;
+}
+
 }  // namespace
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
@@ -151,7 +182,10 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     return e;
   }
 
-  Snapshot snap{s, t, win.value(), {hx, hy}, linear, drift.value(), limiter.value(), corr.value()};
+  Snapshot snap{s,  t, win.value(), {hx, hy}, linear, drift.value(), limiter.value(), corr.value(),
+                {}, {}};
+  if (auto r = build_creep(s, setup.sample_rate_hz, &snap); !r) return r.error();
+  if (auto r = build_thermal(s, &snap); !r) return r.error();
   snap.crossfade_samples = line_samples(t);
   return snap;
 }

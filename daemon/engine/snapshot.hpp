@@ -3,12 +3,15 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "engine/settings.hpp"
 #include "hce/axis.hpp"
 #include "hce/correction.hpp"
+#include "hce/creep.hpp"
 #include "model/result.hpp"
 #include "scan/drift.hpp"
+#include "scan/thermal.hpp"
 #include "scan/trajectory.hpp"
 #include "scan/window.hpp"
 
@@ -26,26 +29,28 @@ struct LinearGain {
 /// (UserDrift holds a table); the RT thread reads it in place and copies out the parts it
 /// keeps state in (trajectory, window, HCE axes), which hold no heap memory.
 struct Snapshot {
-  Settings settings;                    ///< what was accepted (trajectory rate = the engine's)
-  Trajectory trajectory;                ///< the validated scan trajectory
-  Window window;                        ///< the validated window
-  std::array<HceAxis, 2> hce;           ///< X, Y compensators, memory at the lower saturation point
-  std::array<LinearGain, 2> linear{};   ///< X, Y drive with HCE off
-  UserDrift drift;                      ///< the user's drift
-  DriftLimiter drift_limiter;           ///< keeps the window inside the compensable range
-  CompulsoryCorrection correction;      ///< the correction (at the engine's sample rate)
+  Settings settings;                   ///< what was accepted (trajectory rate = the engine's)
+  Trajectory trajectory;               ///< the validated scan trajectory
+  Window window;                       ///< the validated window
+  std::array<HceAxis, 2> hce;          ///< X, Y compensators, memory at the lower saturation point
+  std::array<LinearGain, 2> linear{};  ///< X, Y drive with HCE off
+  UserDrift drift;                     ///< the user's drift
+  DriftLimiter drift_limiter;          ///< keeps the window inside the compensable range
+  CompulsoryCorrection correction;     ///< the correction (at the engine's sample rate)
+  std::array<std::optional<CreepModel>, 2> creep{};  ///< X, Y creep feed-forward (at rest at 0)
+  std::optional<ThermalModel> thermal;  ///< the self-heating estimate; nullopt when it is off
   std::uint32_t crossfade_samples = 1;  ///< samples of the HCE on/off cross-fade: one line
   std::uint64_t version = 0;            ///< 1 for the initial settings, +1 per accepted apply
   std::uint64_t drift_generation = 0;   ///< +1 whenever the drift settings change (clock restarts)
   std::uint64_t loops_generation = 0;   ///< +1 whenever the loops or HCE options change
 };
 
-/// True when a and b have the same compensator (loops, family loops and HCE options of both
-/// axes): two Settings, or Settings and a config profile (anything with `loops`, `families`
-/// and `hce`).
+/// True when a and b have the same compensator (loops, family loops, HCE options and creep of
+/// both axes): two Settings, or Settings and a config profile (anything with `loops`, `families`,
+/// `hce` and `creep`).
 template <class A, class B>
 bool same_model(const A& a, const B& b) {
-  return a.loops == b.loops && a.families == b.families && a.hce == b.hce;
+  return a.loops == b.loops && a.families == b.families && a.hce == b.hce && a.creep == b.creep;
 }
 /// True when two trajectory configurations describe the same scan.
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b);

@@ -70,11 +70,18 @@ struct Status {
   DriftStatus drift{};                     ///< drift components as applied
   std::uint64_t clamped_samples = 0;       ///< samples the limits stage clamped
   std::uint64_t slew_limited_samples = 0;  ///< samples the slew stage limited
-  bool parked = true;                      ///< every output is at its park value
-  bool memory_valid = false;               ///< the HCE memory is known (false after park or fault)
-  bool resumable = false;                  ///< paused within a scan (scan.resume continues it)
-  std::uint64_t commands_done = 0;         ///< commands the RT thread has taken (done or refused)
-  std::uint64_t commands_refused = 0;      ///< of those, refused by the state they met
+  std::array<double, 2> creep_nm{};        ///< X, Y creep the feed-forward holds now (nm)
+  std::uint64_t creep_held_samples = 0;    ///< samples whose creep correction met the range
+  /// Compulsory corrections between frames (correction.max_error_nm), since start; there is no
+  /// Z-retract or feedback-hold output: Z holds the plane value of the frame's start meanwhile.
+  std::uint64_t frame_corrections = 0;
+  std::uint64_t frame_correction_sample = 0;  ///< first sample of the last one
+  double correction_estimate_nm = 0.0;  ///< open-loop error estimate at the last frame's end (nm)
+  bool parked = true;                   ///< every output is at its park value
+  bool memory_valid = false;            ///< the HCE memory is known (false after park or fault)
+  bool resumable = false;               ///< paused within a scan (scan.resume continues it)
+  std::uint64_t commands_done = 0;      ///< commands the RT thread has taken (done or refused)
+  std::uint64_t commands_refused = 0;   ///< of those, refused by the state they met
   // The driver beyond its outputs (engine/driver_io.cpp).
   DriverFaultKind driver_fault = DriverFaultKind::kNone;  ///< the first fault event's kind
   std::uint64_t driver_fault_sample = 0;                  ///< and its sample index

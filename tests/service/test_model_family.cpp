@@ -79,11 +79,11 @@ TEST(ModelFamily, MinorLoopLawIsPerAxis) {
   EXPECT_EQ(rig.engine->settings().hce[1].minor_loops, MinorLoopLaw::kCongruent);
 }
 
-TEST(ModelFamily, CreepIsReservedInTheProfile) {
-  Rig rig;
+TEST(ModelFamily, CreepTakesNullAndRefusesAnUnknownMemberByPath) {
+  Rig rig;  // the creep law itself: test_model_creep.cpp
   EXPECT_TRUE(rig.call("model.set", {{"creep", nullptr}}).contains("model"));
   const json e = rig.error("model.set", {{"creep", {{"gamma", 0.01}}}});
-  EXPECT_EQ(e["data"]["field"], "/creep") << e.dump();
+  EXPECT_EQ(e["data"]["field"], "/creep/gamma") << e.dump();
 }
 
 TEST(ModelFamily, ProfilesSaveSelectAndPersistAFamilyLoopWithItsLaw) {

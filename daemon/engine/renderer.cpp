@@ -55,6 +55,8 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
     creep_[i].rest_at(
         std::clamp(g.y0 + (out_[i] - g.x0) / g.v_per_nm, hce_[i].y_min(), hce_[i].y_max()));
   }
+  thermal_.take(initial.thermal);
+  thermal_cfg_ = initial.settings.thermal;
   blend_ = initial.settings.hce_enabled ? 1.0 : 0.0;
   drift_generation_ = initial.drift_generation;
   publish_status();
@@ -71,6 +73,10 @@ void Renderer::start_from(const std::array<double, 3>& volts, bool amplifier_ena
 
 void Renderer::use(const Snapshot& s) {
   snap_ = &s;
+  if (!same_thermal(s.settings.thermal, thermal_cfg_)) {  // new constants: from ambient again
+    thermal_.take(s.thermal);
+    thermal_cfg_ = s.settings.thermal;
+  }
   if (s.drift_generation != drift_generation_) {  // new drift settings: their clock restarts
     drift_generation_ = s.drift_generation;
     drift_epoch_ = sample_;
@@ -291,7 +297,7 @@ void Renderer::update_window(double dt) {
   off_prev_ = off_;
   win_moving_ = false;
   const AxisNm user = s.drift.at(static_cast<double>(sample_ - drift_epoch_) / fs_);
-  DriftStatus ds = s.drift_limiter.apply({user, {}, {}});
+  DriftStatus ds = s.drift_limiter.apply({user, thermal_.offset(), {}});
   if (state_ == State::kPaused) {  // holding: nothing moves until resume
     ds.applied = off_;
     status_.drift = ds;
@@ -374,6 +380,7 @@ void Renderer::drive_xy(std::size_t n, double* hce_clamps) {
   const std::uint64_t t0 = stamp();
   const double* hx = creep_inverse(0, n);
   const double* hy = creep_inverse(1, n);
+  hin_ = {hx, hy};
   const HceBlockReport rx = hce_[0].drive_block({hx, n}, {cx_.data(), n});
   const HceBlockReport ry = hce_[1].drive_block({hy, n}, {cy_.data(), n});
   const double target = s.settings.hce_enabled ? 1.0 : 0.0;
@@ -486,6 +493,9 @@ std::size_t Renderer::render_state(State rendering, std::size_t n, double* hce_c
     case State::kScanning:
       n = render_scan(n);
       drive_xy(n, hce_clamps);
+      thermal_.scan_block({std::span<const double>{volts_[0].data(), n}, {volts_[1].data(), n}},
+                          {std::span<const double>{hin_[0], n}, {hin_[1], n}}, {tags_.data(), n},
+                          fs_ / static_cast<double>(traj_.frame_samples()));
       break;
     case State::kMoving:
       render_move(n);
@@ -586,6 +596,8 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
   const bool parked_before = at_park();
   const std::uint32_t clamped = limit_outputs(n);
   follow_creep(rendering, n);
+  if (rendering != State::kScanning) thermal_.idle();
+  thermal_.step(static_cast<double>(n) / fs_);
   enable_ = state_ != State::kIdle && state_ != State::kFault &&
             !(state_ == State::kParking && parked_before);
   fill_block(n, block);

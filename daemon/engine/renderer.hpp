@@ -12,6 +12,7 @@
 #include "engine/creep_stage.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
+#include "engine/thermal_stage.hpp"
 #include "engine/types.hpp"
 #include "hce/axis.hpp"
 #include "hce/branch_table.hpp"
@@ -113,7 +114,10 @@ class Renderer {
   std::array<HceAxis, 2> hce_;       // RT copies (HceAxis::copy_rt) of the snapshot's axes…
   std::vector<BranchTable> tables_;  // …viewing these tables when tabulated
   std::array<CompulsoryCorrection, 2> corr_;
-  std::array<CreepStage, 2> creep_;  // X, Y creep feed-forward, stepped every sample
+  ThermalStage thermal_;                // self-heating from the drive → DriftComponents::thermal
+  ThermalConfig thermal_cfg_{};         // the configuration thermal_ was taken with
+  std::array<const double*, 2> hin_{};  // the HCE's input of the last drive block, per axis
+  std::array<CreepStage, 2> creep_;     // X, Y creep feed-forward, stepped every sample
   std::array<double, 2> corr_x0_{}, corr_xsat_{}, corr_h0_{};  // correction: drive from, to; h from
   Trajectory traj_;
   TrajectoryState tstate_{};

@@ -17,6 +17,9 @@
 
 namespace spmscan::engine {
 
+/// correction.max_error_nm's upper bound (nm); 0 is off.
+inline constexpr double kMaxCorrectionErrorNm = 1e6;
+
 /// Fixed for the life of the RT thread (config only; a change needs a restart).
 struct EngineSetup {
   double sample_rate_hz = 100e3;         ///< output samples per second, 1e3 … 2e5

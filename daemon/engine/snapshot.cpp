@@ -79,8 +79,9 @@ Result<bool> build_creep(const Settings& s, double rate_hz, Snapshot* snap) {
 
 // The self-heating estimate, when either axis has a heat coefficient; errors under "thermal.".
 Result<bool> build_thermal(const Settings& s, Snapshot* snap) {
-  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= 1e6))
-    return bad("correction.max_error_nm", s.correction_max_error_nm, "0 (off) … 1e6 nm");
+  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= kMaxCorrectionErrorNm))
+    return bad("correction.max_error_nm", s.correction_max_error_nm,
+               "0 (off) … " + num(kMaxCorrectionErrorNm) + " nm");
   auto th = ThermalModel::make(s.thermal);
   if (!th) return under("thermal", th.error());
   if (s.thermal.x.joule_per_v_nm > 0.0 || s.thermal.y.joule_per_v_nm > 0.0)
@@ -92,6 +93,15 @@ Result<bool> build_thermal(const Settings& s, Snapshot* snap) {
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
   return a == b;  // every member, the frame's included (defaulted operator==)
+}
+
+bool same_thermal(const ThermalConfig& a, const ThermalConfig& b) {
+  auto same = [](const ThermalAxisConfig& p, const ThermalAxisConfig& q) {
+    return p.joule_per_v_nm == q.joule_per_v_nm && p.resistance_k_per_w == q.resistance_k_per_w &&
+           p.time_constant_s == q.time_constant_s && p.beta_per_k == q.beta_per_k &&
+           p.length_m == q.length_m && p.direction == q.direction;
+  };
+  return a.ambient_k == b.ambient_k && same(a.x, b.x) && same(a.y, b.y);
 }
 
 bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {

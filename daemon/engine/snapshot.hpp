@@ -52,6 +52,8 @@ template <class A, class B>
 bool same_model(const A& a, const B& b) {
   return a.loops == b.loops && a.families == b.families && a.hce == b.hce && a.creep == b.creep;
 }
+/// True when two thermal configurations are the same (ThermalConfig has no operator==).
+bool same_thermal(const ThermalConfig& a, const ThermalConfig& b);
 /// True when two trajectory configurations describe the same scan.
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b);
 /// True when two user drift configurations are the same.

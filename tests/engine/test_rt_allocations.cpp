@@ -135,5 +135,54 @@ TEST(RtAllocations, NoneInTheRtThreadWithTheOutputPage) {
   std::filesystem::remove_all(dir);
 }
 
+// With the creep feed-forward, the thermal estimate and corrections between frames on, a scan
+// whose window changes, a pause, a move and a stop allocate nothing in the RT thread either.
+TEST(RtAllocations, NoneWithCreepThermalAndFrameCorrections) {
+  ClearHook clear;
+  engine::set_rt_thread_hook([] { test::watch_this_thread(); });
+  test::reset_watched();
+  engine::Settings s = quick_settings();
+  s.creep = {engine::CreepSettings{}, engine::CreepSettings{}};
+  s.correction_max_error_nm = 1e-6;  // every frame end that leaves a loop open corrects
+  for (ThermalAxisConfig* a : {&s.thermal.x, &s.thermal.y}) {
+    a->joule_per_v_nm = 1e-6;
+    a->resistance_k_per_w = 10.0;
+    a->time_constant_s = 1.0;
+    a->beta_per_k = 1e-6;
+    a->length_m = 0.01;
+  }
+  Rig rig(quick_setup(), s);
+  ASSERT_TRUE(rig.engine->scan_start().ok());
+  ASSERT_TRUE(rig.wait_state(State::kScanning));
+  s = rig.engine->settings();
+  s.window.centre_x_nm = 200.0;
+  s.window.size_x_nm = 1500.0;
+  ASSERT_TRUE(rig.engine->apply(s).ok());
+  ASSERT_TRUE(rig.wait([](const Status& st) { return st.frame >= 2; }));
+  // A pause is refused while a correction between frames runs: try until it is taken.
+  bool paused = false;
+  for (int k = 0; k < 200 && !paused; ++k) {
+    ASSERT_TRUE(rig.wait_state(State::kScanning));
+    paused = rig.engine->scan_pause().ok();
+  }
+  ASSERT_TRUE(paused);
+  ASSERT_TRUE(rig.wait_state(State::kPaused));
+  engine::MoveRequest m;
+  m.x_nm = 100.0;
+  m.y_nm = 100.0;
+  m.speed_nm_s = 1e5;
+  ASSERT_TRUE(rig.engine->move_to(m).ok());
+  ASSERT_TRUE(rig.wait_state(State::kMoving));
+  ASSERT_TRUE(rig.wait_state(State::kPaused));
+  ASSERT_TRUE(rig.engine->scan_stop().ok());
+  ASSERT_TRUE(rig.wait_state(State::kIdle));
+  rig.engine->shutdown();
+  const Status st = rig.engine->status();
+  EXPECT_EQ(st.fault, engine::Fault::kNone);
+  EXPECT_NE(st.creep_nm[0], 0.0);
+  EXPECT_GE(st.frame_corrections, 1u);
+  EXPECT_EQ(test::watched_calls(), 0u);
+}
+
 }  // namespace
 }  // namespace spmscan::engine_test

@@ -5,6 +5,7 @@
 
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
+#include "codec/thermal_json.hpp"
 
 namespace spmscan::api {
 
@@ -70,6 +71,12 @@ engine::Settings initial_settings(const config::DaemonConfig& config, Persistenc
   });
   apply_section(t, "model", s, warnings,
                 [](const json& j, engine::Settings& out) { read_model(j, "/model", out); });
+  apply_section(t, "correction", s, warnings, [](const json& j, engine::Settings& out) {
+    read_correction(j, "/correction", out);
+  });
+  apply_section(t, "thermal", s, warnings, [](const json& j, engine::Settings& out) {
+    read_thermal(j, "/thermal", out.thermal);
+  });
   apply_section(t, "hce_enabled", s, warnings, [](const json& j, engine::Settings& out) {
     if (!j.is_boolean()) config::refuse("/hce_enabled", j, "true or false");
     out.hce_enabled = j.get<bool>();
@@ -101,7 +108,11 @@ Result<bool> reload(Context& ctx, config::DaemonConfig fresh, std::vector<std::s
   next.window.plane_gx = d.window.plane_gx;
   next.window.plane_gy = d.window.plane_gy;
   next.z_volts_per_nm = d.z_volts_per_nm;
-  next.correction = d.correction;
+  if (!p.has("thermal")) next.thermal = d.thermal;
+  if (!p.has("correction")) {
+    next.correction = d.correction;
+    next.correction_max_error_nm = d.correction_max_error_nm;
+  }
   if (!p.has("frame")) copy_frame(d, next);
   if (!p.has("mode")) copy_mode(d, next);
   if (!p.has("drift")) next.drift = d.drift;

@@ -1,6 +1,8 @@
-// state_methods.cpp: drift.*, limits.*, state.reset, fault.reset and emergency_stop.
+// state_methods.cpp: drift.*, correction.*, thermal.*, limits.*, state.reset, fault.reset and
+// emergency_stop.
 #include "api/handlers.hpp"
 #include "codec/settings_json.hpp"
+#include "codec/thermal_json.hpp"
 
 namespace spmscan::api {
 
@@ -30,6 +32,43 @@ json drift_set(const json& params, Context& c) {
   read_drift(params.is_null() ? json::object() : params, "", next.drift);
   json reply = commit(c, next, {{"drift", drift_json(next.drift)}});
   reply["drift"] = drift_json(next.drift);
+  return reply;
+}
+
+// The correction's settings and what it did: between-frame corrections, the last estimate.
+json correction_reply(const Context& c) {
+  const engine::Status s = c.engine.status();
+  return {{"correction", correction_json(c.engine.settings())},
+          {"between_frames", s.frame_corrections},
+          {"last_sample", s.frame_correction_sample},
+          {"estimate_nm", s.correction_estimate_nm},
+          {"feedback_hold", false}};
+}
+
+json correction_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);
+  read_correction(params.is_null() ? json::object() : params, "", next);
+  json reply = commit(c, next, {{"correction", correction_json(next)}});
+  reply.update(correction_reply(c));
+  reply["correction"] = correction_json(next);
+  return reply;
+}
+
+// The self-heating constants and what the estimate gives now.
+json thermal_reply(const Context& c) {
+  const engine::Status s = c.engine.status();
+  return {{"thermal", thermal_json(c.engine.settings().thermal)},
+          {"offset_nm", pair_json(s.drift.components.thermal)}};
+}
+
+json thermal_set(const json& params, Context& c) {
+  engine::Settings next = c.engine.settings();
+  params_of(params);
+  read_thermal(params.is_null() ? json::object() : params, "", next.thermal);
+  json reply = commit(c, next, {{"thermal", thermal_json(next.thermal)}});
+  reply.update(thermal_reply(c));
+  reply["thermal"] = thermal_json(next.thermal);
   return reply;
 }
 
@@ -68,6 +107,16 @@ void register_state(rpc::Server& server, Context& ctx) {
     return drift_reply(c);
   });
   add(server, ctx, "drift.set", drift_set);
+  add(server, ctx, "correction.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return correction_reply(c);
+  });
+  add(server, ctx, "correction.set", correction_set);
+  add(server, ctx, "thermal.get", [](const json& params, Context& c) {
+    params_of(params).finish();
+    return thermal_reply(c);
+  });
+  add(server, ctx, "thermal.set", thermal_set);
   add(server, ctx, "limits.get", [](const json& params, Context& c) {
     params_of(params).finish();
     return limits_reply(c);

@@ -366,18 +366,22 @@ engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
   return l;
 }
 
-void read_correction(const json& j, const std::string& path, CorrectionParams& out) {
+void read_correction(const json& j, const std::string& path, engine::Settings& s) {
+  CorrectionParams& out = s.correction;
   Fields f(j, path);
   f.positive("slew_V_per_s", out.slew_v_per_s, kMaxSlewV, "V/s");
   f.number("settle_s", out.settle_s, 0, 60, "s");
   f.number("error_per_open_span", out.error_per_open_span, 0, 1);
+  f.number("max_error_nm", s.correction_max_error_nm, 0, kMaxCorrectionErrorNm, "nm");
   f.finish();
 }
 
-json correction_json(const CorrectionParams& c) {
+json correction_json(const engine::Settings& s) {
+  const CorrectionParams& c = s.correction;
   return {{"slew_V_per_s", c.slew_v_per_s},
           {"settle_s", c.settle_s},
-          {"error_per_open_span", c.error_per_open_span}};
+          {"error_per_open_span", c.error_per_open_span},
+          {"max_error_nm", s.correction_max_error_nm}};
 }
 
 }  // namespace spmscan::api

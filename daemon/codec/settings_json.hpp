@@ -58,8 +58,12 @@ void check_within(const engine::Limits& l, const engine::Limits& hard, const std
 engine::Limits clamp_to(engine::Limits l, const engine::Limits& hard,
                         std::vector<std::string>* notes);
 
-/// The compulsory correction: slew_V_per_s, settle_s, error_per_open_span.
-void read_correction(const nlohmann::json& j, const std::string& path, CorrectionParams& out);
-nlohmann::json correction_json(const CorrectionParams& c);  ///< the correction object
+/// correction.max_error_nm: the open minor loops' error estimate that starts a correction
+/// between frames; 0 turns it off.
+inline constexpr double kMaxCorrectionErrorNm = engine::kMaxCorrectionErrorNm;
+/// The compulsory correction: slew_V_per_s, settle_s, error_per_open_span and max_error_nm
+/// (Settings::correction_max_error_nm).
+void read_correction(const nlohmann::json& j, const std::string& path, engine::Settings& out);
+nlohmann::json correction_json(const engine::Settings& s);  ///< the correction object
 
 }  // namespace spmscan::api

@@ -8,6 +8,7 @@
 
 #include "codec/fields.hpp"
 #include "codec/settings_json.hpp"
+#include "codec/thermal_json.hpp"
 #include "drivers/driver.hpp"
 #include "rpc/auth.hpp"
 #include "rpc/tcp_address.hpp"
@@ -122,8 +123,9 @@ void read_defaults(const json& j, const engine::EngineSetup& setup, DaemonConfig
   if (const json* v = f.object("window")) api::read_window(*v, "/defaults/window", d);
   if (const json* v = f.object("drift")) api::read_drift(*v, "/defaults/drift", d.drift);
   if (const json* v = f.object("correction")) {
-    api::read_correction(*v, "/defaults/correction", d.correction);
+    api::read_correction(*v, "/defaults/correction", d);
   }
+  if (const json* v = f.object("thermal")) api::read_thermal(*v, "/defaults/thermal", d.thermal);
   f.boolean("hce_enabled", d.hce_enabled);
   std::vector<std::string> names;
   for (const auto& [name, p] : c.profiles)

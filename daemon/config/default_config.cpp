@@ -46,7 +46,7 @@ const char* embedded_default() {
     "mode": { "mode": "raster" },
     "window": { "calibration": [1, 0, 0, 1], "plane_gx": 0, "plane_gy": 0, "z_volts_per_nm": 1 },
     "drift": { "velocity_nm_s": { "x": 0, "y": 0 }, "table": [] },
-    "correction": { "slew_V_per_s": 1000, "settle_s": 0.05, "error_per_open_span": 0.01 },
+    "correction": { "slew_V_per_s": 1000, "settle_s": 0.05, "error_per_open_span": 0.01, "max_error_nm": 0 },
     "hce_enabled": true,
     "profile": "default"
   },

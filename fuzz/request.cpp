@@ -114,7 +114,7 @@ std::string fingerprint(fuzz::Rig& rig) {
       {"window", api::window_json(s)},
       {"drift", api::drift_json(s.drift)},
       {"limits", api::limits_json(s.limits)},
-      {"correction", api::correction_json(s.correction)},
+      {"correction", api::correction_json(s)},
       {"loops", {to_json(s.loops[0]), to_json(s.loops[1])}},
       {"model", api::model_json(s)},  // both axes' loops, families and minor-loop laws
       {"hce_enabled", s.hce_enabled},

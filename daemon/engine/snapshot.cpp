@@ -15,6 +15,8 @@ namespace {
 using check::bad;
 using check::num;
 
+constexpr const char* kChannelNames[2] = {"x", "y"};
+
 // The error of a lib object, its field put under the settings path `prefix`.
 ParamError under(std::string prefix, ParamError e) {
   e.field = prefix + "." + e.field;
@@ -51,10 +53,51 @@ Result<HceAxis> build_axis(const Settings& s, int i) {
   return axis;
 }
 
+// The creep feed-forward of both axes at the engine's rate, at rest at 0 (the renderer puts it
+// where the axis is); errors under "model.creep.x.…".
+Result<bool> build_creep(const Settings& s, double rate_hz, Snapshot* snap) {
+  for (int i = 0; i < 2; ++i) {
+    if (!s.creep[i]) continue;
+    const CreepSettings& c = *s.creep[i];
+    CreepParams p;
+    p.gamma_per_decade = c.gamma_per_decade;
+    p.t0_s = c.t0_s;
+    p.horizon_s = c.horizon_s;
+    p.sample_rate_hz = rate_hz;
+    auto m = CreepModel::make(p);
+    if (!m) return under(std::string("model.creep.") + kChannelNames[i], m.error());
+    CreepModel model = m.value();
+    model.reset(0.0);
+    snap->creep[i] = model;
+  }
+  return true;
+}
+
+// The self-heating estimate, when either axis has a heat coefficient; errors under "thermal.".
+Result<bool> build_thermal(const Settings& s, Snapshot* snap) {
+  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= kMaxCorrectionErrorNm))
+    return bad("correction.max_error_nm", s.correction_max_error_nm,
+               "0 (off) … " + num(kMaxCorrectionErrorNm) + " nm");
+  auto th = ThermalModel::make(s.thermal);
+  if (!th) return under("thermal", th.error());
+  if (s.thermal.x.joule_per_v_nm > 0.0 || s.thermal.y.joule_per_v_nm > 0.0)
+    snap->thermal = th.value();
+  return true;
+}
+
 }  // namespace
 
 bool same_trajectory(const TrajectoryConfig& a, const TrajectoryConfig& b) {
   return a == b;  // every member, the frame's included (defaulted operator==)
+}
+
+bool same_thermal(const ThermalConfig& a, const ThermalConfig& b) {
+  auto same = [](const ThermalAxisConfig& p, const ThermalAxisConfig& q) {
+    return p.joule_per_v_nm == q.joule_per_v_nm && p.resistance_k_per_w == q.resistance_k_per_w &&
+           p.time_constant_s == q.time_constant_s && p.beta_per_k == q.beta_per_k &&
+           p.length_m == q.length_m && p.direction == q.direction;
+  };
+  return a.ambient_k == b.ambient_k && same(a.x, b.x) && same(a.y, b.y);
 }
 
 bool same_drift(const UserDriftConfig& a, const UserDriftConfig& b) {
@@ -118,7 +161,10 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
     return e;
   }
 
-  Snapshot snap{s, t, win.value(), {hx, hy}, linear, drift.value(), limiter.value(), corr.value()};
+  Snapshot snap{s,  t, win.value(), {hx, hy}, linear, drift.value(), limiter.value(), corr.value(),
+                {}, {}};
+  if (auto r = build_creep(s, setup.sample_rate_hz, &snap); !r) return r.error();
+  if (auto r = build_thermal(s, &snap); !r) return r.error();
   snap.crossfade_samples = line_samples(t);
   return snap;
 }

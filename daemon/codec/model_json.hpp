@@ -8,6 +8,7 @@
 
 #include "codec/model_profile.hpp"
 #include "engine/settings.hpp"
+#include "hce/creep.hpp"
 
 namespace spmscan::api {
 
@@ -21,9 +22,10 @@ inline constexpr double kMaxSplitExponent = HceOptions::kMaxSplitExponent;
 
 /// Creep law bounds: CreepModel::make's (lib/hce/creep.cpp), which the reader also calls, so
 /// that its cross-field rule horizon_s ≥ 10·t0_s is refused at the member's path too.
-inline constexpr double kMinCreepGamma = 0.0, kMaxCreepGamma = 0.2;       ///< per decade
-inline constexpr double kMinCreepT0 = 1e-4, kMaxCreepT0 = 10.0;           ///< s
-inline constexpr double kMinCreepHorizon = 1e-3, kMaxCreepHorizon = 1e6;  ///< s (≥ 10·t0_s)
+inline constexpr double kMinCreepGamma = 0.0, kMaxCreepGamma = kCreepGammaMax;   ///< per decade
+inline constexpr double kMinCreepT0 = kCreepT0MinS, kMaxCreepT0 = kCreepT0MaxS;  ///< s
+/// horizon_s, s (≥ 10·t0_s, so at least ten times the shortest t0).
+inline constexpr double kMinCreepHorizon = 10 * kCreepT0MinS, kMaxCreepHorizon = kCreepHorizonMaxS;
 
 /// One axis's loop as the daemon holds it: a smooth loop, or a family loop plus its linear
 /// equivalent (x0, y0 ± bx, by spanning the branch table's compensable range).

@@ -27,6 +27,25 @@ void gather(const CalibSequence& s, CalibSegmentKind k, std::span<const double> 
   }
 }
 
+// The records of the minor-loop law: every segment that starts at a saturation point, its
+// drive as commanded and its displacement with creep removed; major cycles as near-full checks.
+std::vector<MinorRecord> minor_records(const CalibSequence& s, std::span<const double> h) {
+  std::vector<MinorRecord> out;
+  int near_full = 0;
+  for (CalibSegmentKind k : {CalibSegmentKind::kMinorLoop, CalibSegmentKind::kReversalCurve,
+                             CalibSegmentKind::kMajorLoop}) {
+    for (const auto& seg : s.of_kind(k)) {
+      const bool full = k == CalibSegmentKind::kMajorLoop;
+      if (seg.start_at == 0 || (full && near_full >= kMaxNearFullRecords)) continue;
+      near_full += full ? 1 : 0;
+      const std::size_t n = seg.end - seg.begin;
+      out.push_back({std::span<const double>(s.drive).subspan(seg.begin, n),
+                     h.subspan(seg.begin, n), static_cast<double>(seg.start_at), full});
+    }
+  }
+  return out;
+}
+
 double predicted_residual(const CalibIdentification& r) {
   const LoopParams& p = r.loop.params;
   const double slope = p.bx > 0.0 ? p.by / p.bx : 0.0;
@@ -80,12 +99,17 @@ Result<CalibIdentification> calib_identify(const CalibSequence& s, std::span<con
   // (4) The minor-loop law on the decaying triangle, which starts at the lower saturation point.
   std::vector<double> mx, my;
   gather(s, CalibSegmentKind::kMinorLoop, h.value(), 1, mx, my);
-  // MINOR-LOOP LAW CALL SITE — the lead switches this to fit_minor_law (lib/fit/minor_*, h4)
-  // when it lands, and sets r.hce from its chosen law.
+  // p of the scaled law alone, for the predicted residual's drive term.
   auto minor = fit_minor_split_exponent(r.loop.params, mx, my, -1.0);
   if (!minor) return staged("minor", minor.error());
   r.minor = minor.value();
-  r.hce.minor_split_exponent = r.minor.exponent;
+  if (stop()) return r.cancelled = true, r;
+  // The law the data chooses (scaled p, congruent, table) from the decaying triangle and the
+  // reversal curves, the recorded major cycles holding it to p = 1's near full range.
+  auto law = fit_minor_law(r.loop.params, minor_records(s, h.value()));
+  if (!law) return staged("minor", law.error());
+  r.law = law.value();
+  r.hce = r.law.chosen;
   r.predicted_residual_percent = predicted_residual(r);
   return r;
 }

@@ -6,6 +6,7 @@
 #include "calib/calib_sequence.hpp"
 #include "fit/creep_fit.hpp"
 #include "fit/fit.hpp"
+#include "fit/minor_law.hpp"
 #include "fit/minor_split.hpp"
 #include "hce/axis.hpp"
 #include "model/result.hpp"
@@ -25,8 +26,9 @@ struct CalibIdentifyOptions {
 struct CalibIdentification {
   CreepFitResult creep;   ///< the creep law from the holds (creep.params for CreepModel::make)
   FitResult loop;         ///< the limit cycle, fitted on the recorded cycles with creep removed
-  MinorSplitFit minor{};  ///< the minor-loop law from the decaying triangle (creep removed)
-  HceOptions hce;         ///< the HCE options the minor-loop law gives
+  MinorSplitFit minor{};  ///< the scaled law's p from the decaying triangle (creep removed)
+  MinorLawFit law{};      ///< the minor-loop law the data chose (fit_minor_law)
+  HceOptions hce;         ///< the HCE options of the chosen law (law.chosen)
   double mean_rel_percent = 0.0;  ///< ⟨δ⟩ (2020:90) of the loop fit
   /// The residual a compensation with this model is predicted to leave, RMS in % of the loop's
   /// range 2·by: √(σ_loop² + σ_creep² + (by/bx·σ_minor drive)²) of the three fits' residuals

@@ -16,19 +16,21 @@ using check::within;
 constexpr double kNmPerM = 1e9;
 
 Result<ThermalAxisConfig> check_axis(const ThermalAxisConfig& a, const std::string& axis) {
-  if (!within(a.joule_per_v_nm, 0.0, 1e-3)) {
+  if (!within(a.joule_per_v_nm, 0.0, ThermalAxisConfig::kMaxJoulePerVNm)) {
     return bad(axis + ".joule_per_v_nm", a.joule_per_v_nm, "0 … 1e-3 J/(V·nm)",
                "about the charge per nm of stroke, C/nm: 1e-9 … 1e-7 for common scanners");
   }
-  if (!within(a.resistance_k_per_w, 0.0, 1e6))
+  if (!within(a.resistance_k_per_w, 0.0, ThermalAxisConfig::kMaxResistanceKPerW))
     return bad(axis + ".resistance_k_per_w", a.resistance_k_per_w, "0 … 1e6 K/W");
-  if (!within(a.time_constant_s, 1e-3, 1e7))
+  if (!within(a.time_constant_s, ThermalAxisConfig::kMinTimeConstantS,
+              ThermalAxisConfig::kMaxTimeConstantS))
     return bad(axis + ".time_constant_s", a.time_constant_s, "1e-3 … 1e7 s");
-  if (!within(a.beta_per_k, -1e-3, 1e-3)) {
+  if (!within(a.beta_per_k, -ThermalAxisConfig::kMaxBetaPerK, ThermalAxisConfig::kMaxBetaPerK)) {
     return bad(axis + ".beta_per_k", a.beta_per_k, "−1e-3 … 1e-3 1/K",
                "expansion coefficients are a few 1e-6 1/K: is this in ppm/K?");
   }
-  if (!within(a.length_m, 0.0, 1.0)) return bad(axis + ".length_m", a.length_m, "0 … 1 m");
+  if (!within(a.length_m, 0.0, ThermalAxisConfig::kMaxLengthM))
+    return bad(axis + ".length_m", a.length_m, "0 … 1 m");
   if (a.direction != 1 && a.direction != -1) {
     return ParamError{axis + ".direction", std::to_string(a.direction), "+1 or −1",
                       "the sense in which the manipulator's expansion moves the tip"};
@@ -55,7 +57,7 @@ double hysteresis_power_w(double loop_area_v_nm, double cycle_rate_hz, double jo
 }
 
 Result<ThermalModel> ThermalModel::make(const ThermalConfig& c) {
-  if (!within(c.ambient_k, 1.0, 1000.0))
+  if (!within(c.ambient_k, ThermalConfig::kMinAmbientK, ThermalConfig::kMaxAmbientK))
     return bad("ambient_k", c.ambient_k, "1 … 1000 K", "an absolute temperature, not °C");
   if (auto r = check_axis(c.x, "x"); !r) return r.error();
   if (auto r = check_axis(c.y, "y"); !r) return r.error();

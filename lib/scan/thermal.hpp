@@ -19,13 +19,22 @@ struct ThermalAxisConfig {
   double beta_per_k = 0.0;          ///< thermal expansion coefficient β (1/K), signed
   double length_m = 0.0;            ///< manipulator length l (m)
   int direction = 1;  ///< +1 when expansion moves the tip towards +axis, −1 towards −axis
+
+  // The bounds ThermalModel::make() applies (their one home; the schemas document them).
+  static constexpr double kMaxJoulePerVNm = 1e-3;     ///< joule_per_v_nm in 0 … this
+  static constexpr double kMaxResistanceKPerW = 1e6;  ///< resistance_k_per_w in 0 … this
+  static constexpr double kMinTimeConstantS = 1e-3;   ///< time_constant_s, lowest
+  static constexpr double kMaxTimeConstantS = 1e7;    ///< time_constant_s, highest
+  static constexpr double kMaxBetaPerK = 1e-3;        ///< |beta_per_k| at most
+  static constexpr double kMaxLengthM = 1.0;          ///< length_m in 0 … this
 };
 
 /// Thermal parameters of the X and Y manipulators.
 struct ThermalConfig {
   double ambient_k = 293.15;  ///< ambient temperature, where the model starts (K)
-  ThermalAxisConfig x{};      ///< the X manipulator
-  ThermalAxisConfig y{};      ///< the Y manipulator
+  static constexpr double kMinAmbientK = 1.0, kMaxAmbientK = 1000.0;  ///< ambient_k's range
+  ThermalAxisConfig x{};                                              ///< the X manipulator
+  ThermalAxisConfig y{};                                              ///< the Y manipulator
 };
 
 /// What heats an axis during a step: its loop's area and how often it is run.

@@ -63,6 +63,11 @@ TEST(CalibIdentify, ReportsTheLoopCreepAndMinorLaw) {
   EXPECT_TRUE(CreepModel::make(r.creep.params).ok());
   EXPECT_GE(r.hce.minor_split_exponent, HceOptions::kMinSplitExponent);
   EXPECT_LE(r.minor.rms_drive, r.minor.rms_drive_p1 + 1e-12);
+  // The HCE options are the law fit_minor_law chose from the triangle and reversal curves.
+  EXPECT_EQ(r.hce, r.law.chosen);
+  std::printf("minor-loop law %d: scaled p rms %.3f nm (p = 1: %.3f, congruent %.3f, table %.3f)\n",
+              static_cast<int>(r.hce.minor_loops), r.law.scaled.rms, r.law.scaled_p1.rms,
+              r.law.congruent.rms, r.law.tabled.rms);
   EXPECT_GT(r.predicted_residual_percent, 0.0);
   EXPECT_LT(r.predicted_residual_percent, 5.0);
   std::printf(

@@ -9,7 +9,7 @@ target_link_libraries(bench_hce_family PRIVATE spmscan_hce benchmark::benchmark
                       nlohmann_json::nlohmann_json)
 
 add_executable(bench_accuracy bench_accuracy.cpp)
-target_link_libraries(bench_accuracy PRIVATE spmscan_fit spmscan_sim spmscan_scan nlohmann_json::nlohmann_json)
+target_link_libraries(bench_accuracy PRIVATE spmscan_calib spmscan_fit spmscan_sim spmscan_scan nlohmann_json::nlohmann_json)
 add_executable(bench_identify bench_identify.cpp)
 target_link_libraries(bench_identify PRIVATE spmscan_calib spmscan_sim nlohmann_json::nlohmann_json)
 

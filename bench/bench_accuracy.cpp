@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "calib/calib_identify.hpp"
+#include "calib/calib_sequence.hpp"
 #include "family/family.hpp"
 #include "fit/family_fit.hpp"
 #include "fit/fit.hpp"
@@ -168,6 +170,27 @@ Identified identify(const IdentificationRecords& r, const IdentifyOptions& o) {
   return id;
 }
 
+// The calibration run (lib/calib): the tagged sequence driven through the sim at the bench's
+// rate, its sensor read at every sample, identified by calib_identify (creep, deconvolved
+// loop, minor-loop law chosen by the data) — what `calibrate.run` will do in the daemon.
+Identified calibrate(SimPiezo sim) {
+  const CalibSequence seq = must(calib_sequence({.sample_rate_hz = kRate}), "calibration sequence");
+  std::vector<double> sensor;
+  sensor.reserve(seq.drive.size());
+  for (double v : seq.drive) {
+    sim.step(v);
+    sensor.push_back(sim.sensor());
+  }
+  const CalibIdentification c = must(calib_identify(seq, sensor), "calibration");
+  Identified id;
+  id.fit = c.loop;
+  id.split = c.minor;
+  id.hce = c.hce;
+  id.creep = c.creep.params;
+  id.creep->sample_rate_hz = kRate;
+  return id;
+}
+
 // One axis's drive: the HCE of the identified model (with its creep feed-forward), or the
 // uncompensated linear drive through the identified saturation points.
 class AxisDrive {
@@ -250,7 +273,7 @@ std::vector<Residual> scan(const WindowConfig& wc, Physics physics, const Identi
   px.reset(0);
   py.reset(0);
   HceOptions ox = ix.hce, oy = iy.hce;
-  if (!ix.family) ox.minor_split_exponent = oy.minor_split_exponent = p;
+  if (!ix.family && p > 0) ox.minor_split_exponent = oy.minor_split_exponent = p;
   AxisDrive dx(ix, ox), dy(iy, oy);
   const Window win = must(Window::make(wc), "window");
   const Raster raster = bench_raster();
@@ -326,6 +349,38 @@ void identification_figures(const std::string& tag, const Identified& ix, const 
   if (!ix.family) {
     report(tag + "_minor_split_exponent", p, "", 1.0, "the 1995 rule",
            {{"rms_drive_V", ix.split.rms_drive}, {"rms_drive_1995_rule_V", ix.split.rms_drive_p1}});
+  }
+}
+
+// The same cases with every parameter from the calibration run (calibrate()): creep law,
+// deconvolved loop and the minor-loop law the data chose, per axis.
+void calibrated_figures(Physics physics) {
+  const std::string tag =
+      physics == Physics::kHysteresis ? "sim_hysteresis_calibrated" : "sim_all_effects_calibrated";
+  auto sim = [&](int axis, std::uint64_t seed) {
+    return must(SimPiezo::make(sim_config(physics, axis, seed)), "sim");
+  };
+  Identified ix = calibrate(sim(0, 1)), iy = calibrate(sim(1, 2));
+  if (physics == Physics::kHysteresis) ix.creep = iy.creep = std::nullopt;
+  const nlohmann::json model = {{"minor_law_x", static_cast<int>(ix.hce.minor_loops)},
+                                {"minor_p_x", ix.hce.minor_split_exponent},
+                                {"creep_gamma_x", ix.creep ? ix.creep->gamma_per_decade : 0.0},
+                                {"loop_mean_rel_error_x", ix.fit.errors.mean_rel_percent}};
+  const std::string linear = "uncompensated (linear drive through the saturation points)";
+  for (const Case& c : kCases) {
+    const auto comp = scan(c.w, physics, ix, iy, true, -1.0, kFrames);
+    const auto lin = scan(c.w, physics, ix, iy, false, 1.0, kFrames);
+    const std::string name = tag + "_" + c.name;
+    const int last = kFrames - 1;
+    nlohmann::json extra = model;
+    extra["mean_error_xy_nm"] = {comp[1].mean_x_nm, comp[1].mean_y_nm};
+    report(name + "_residual_rms", comp[1].rms_percent, "% of span", lin[1].rms_percent, linear,
+           extra);
+    report(name + "_residual_max", comp[1].max_percent, "% of span", lin[1].max_percent, linear);
+    report(name + "_frame10_residual_rms", comp[last].rms_percent, "% of span",
+           lin[last].rms_percent, linear);
+    report(name + "_frame10_residual_max", comp[last].max_percent, "% of span",
+           lin[last].max_percent, linear);
   }
 }
 
@@ -450,6 +505,8 @@ int main(int argc, char** argv) {
   compensation_figures(Physics::kHysteresis);
   compensation_figures(Physics::kAllEffects);
   compensation_figures(Physics::kPlay);
+  calibrated_figures(Physics::kHysteresis);
+  calibrated_figures(Physics::kAllEffects);
   fit_figures(data);
   return 0;
 }

@@ -8,10 +8,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+#include "bench_figure.hpp"
 
 #include "calib/calib_identify.hpp"
 #include "calib/calib_sequence.hpp"
@@ -31,26 +33,8 @@ using namespace spmscan;
 
 constexpr double kRate = 10e3;  // samples per second of the bench's simulated stream
 
-void report(const std::string& name, double value, const std::string& unit, double baseline,
-            const std::string& baseline_name, nlohmann::json extra = nlohmann::json::object()) {
-  nlohmann::json j{{"name", name},
-                   {"value", value},
-                   {"unit", unit},
-                   {"baseline", baseline},
-                   {"baseline_name", baseline_name}};
-  for (auto& [k, v] : extra.items())
-    j[k] = v;
-  std::cout << j.dump() << std::endl;
-}
-
-template <class T>
-T must(Result<T> r, const char* what) {
-  if (!r) {
-    std::cerr << "bench: " << what << ": " << r.error().message() << "\n";
-    std::exit(1);
-  }
-  return std::move(r.value());
-}
+using bench::must;
+using bench::report;
 
 // The physics of a bench case: the rate-independent hysteresis with the sim's default sensor
 // noise and mechanics (as before #12), every effect, or a play-dominated scanner.

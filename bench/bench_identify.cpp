@@ -6,9 +6,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
+#include "bench_figure.hpp"
 
 #include "calib/calib_identify.hpp"
 #include "fit/creep_fit.hpp"
@@ -21,26 +23,8 @@ using namespace spmscan;
 
 constexpr double kRate = 10e3;  // samples per second of the simulated calibration run
 
-void report(const std::string& name, double value, const std::string& unit, double baseline,
-            const std::string& baseline_name, nlohmann::json extra = nlohmann::json::object()) {
-  nlohmann::json j{{"name", name},
-                   {"value", value},
-                   {"unit", unit},
-                   {"baseline", baseline},
-                   {"baseline_name", baseline_name}};
-  for (auto& [k, v] : extra.items())
-    j[k] = v;
-  std::cout << j.dump() << std::endl;
-}
-
-template <class T>
-T must(Result<T> r, const char* what) {
-  if (!r) {
-    std::cerr << "bench_identify: " << what << ": " << r.error().message() << "\n";
-    std::exit(1);
-  }
-  return std::move(r.value());
-}
+using bench::must;
+using bench::report;
 
 struct Record {
   std::vector<double> x, y;

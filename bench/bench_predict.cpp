@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_figure.hpp"
+
 #include "fit/fit.hpp"
 #include "fit/minor_law.hpp"
 #include "fit/minor_predict.hpp"
@@ -17,26 +19,8 @@ namespace {
 
 using namespace spmscan;
 
-void report(const std::string& name, double value, const std::string& unit, double baseline,
-            const std::string& baseline_name, nlohmann::json extra = nlohmann::json::object()) {
-  nlohmann::json j{{"name", name},
-                   {"value", value},
-                   {"unit", unit},
-                   {"baseline", baseline},
-                   {"baseline_name", baseline_name}};
-  for (auto& [k, v] : extra.items())
-    j[k] = v;
-  std::cout << j.dump() << std::endl;
-}
-
-template <class T>
-T must(Result<T> r, const std::string& what) {
-  if (!r) {
-    std::cerr << what << ": " << r.error().message() << "\n";
-    std::exit(1);
-  }
-  return r.value();
-}
+using bench::must;
+using bench::report;
 
 // A pnzt record: time_s, voltage_V, displacement_nm, voltage_corr_V (x = the corrected voltage,
 // y = −displacement: the loop then runs counter-clockwise, as the model has it).

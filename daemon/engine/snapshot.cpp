@@ -75,9 +75,6 @@ Result<bool> build_creep(const Settings& s, double rate_hz, Snapshot* snap) {
 
 // The self-heating estimate, when either axis has a heat coefficient; errors under "thermal.".
 Result<bool> build_thermal(const Settings& s, Snapshot* snap) {
-  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= kMaxCorrectionErrorNm))
-    return bad("correction.max_error_nm", s.correction_max_error_nm,
-               "0 (off) … " + num(kMaxCorrectionErrorNm) + " nm");
   auto th = ThermalModel::make(s.thermal);
   if (!th) return under("thermal", th.error());
   if (s.thermal.x.joule_per_v_nm > 0.0 || s.thermal.y.joule_per_v_nm > 0.0)
@@ -134,6 +131,9 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
   if (auto r = check_limits(s.limits, hard); !r) return r.error();
   auto corr = CompulsoryCorrection::make(s.correction);
   if (!corr) return under("correction", corr.error());
+  if (!(s.correction_max_error_nm >= 0.0 && s.correction_max_error_nm <= kMaxCorrectionErrorNm))
+    return bad("correction.max_error_nm", s.correction_max_error_nm,
+               "0 (off) … " + num(kMaxCorrectionErrorNm) + " nm");
   // The correction's ramp must pass the slew stage unchanged, or the memory would be reset
   // before the drive reached the saturation point.
   const double xy_slew =

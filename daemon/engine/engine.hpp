@@ -12,6 +12,7 @@
 #include "drivers/driver.hpp"
 #include "engine/frame_range.hpp"
 #include "engine/output_page.hpp"
+#include "engine/play.hpp"
 #include "engine/settings.hpp"
 #include "engine/status.hpp"
 #include "engine/types.hpp"
@@ -99,6 +100,14 @@ class Engine {
   Result<bool> scan_pause();   ///< hold at the current point, keep the history
   Result<bool> scan_resume();  ///< continue from the held point
   Result<bool> move_to(const MoveRequest& m);  ///< vector move; refused while scanning
+  /// Plays a precomputed X/Y drive (the calibration run, engine/play.hpp) and captures the
+  /// sensor per sample. Refused (nothing changes) unless idle without a fault, without a position
+  /// sensor, or for a drive that is empty, of unequal lengths, not finite, beyond the limits in
+  /// force, or with a step beyond the slew limit (the error names "play.x_V[k]" with the value
+  /// and the range). The RT thread ramps from park to the first sample at the slew limit
+  /// (State::kCalibrating), plays every sample, waits for the input latency, then ramps to park.
+  /// scan_stop() ends it (kStopped); a fault ends it (kFault). The HCE memory is invalid after it.
+  Result<bool> play_start(std::shared_ptr<PlayBuffer> play);
   void emergency_stop();                       ///< latch kEmergencyStop: ramp to park, enable off
   Result<bool> fault_reset();  ///< clear a latched fault once parked; memory is rebuilt at start
 

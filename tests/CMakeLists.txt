@@ -42,7 +42,7 @@ if(SPMSCAN_CLI_TESTS)
 endif()
 
 spmscan_test_suite(drivers spmscan_drivers spmscan_engine)
-spmscan_test_suite(engine spmscan_engine)
+spmscan_test_suite(engine spmscan_engine spmscan_calib)
 spmscan_test_suite(rpc spmscan_rpc)
 spmscan_test_suite(service spmscan_api)
 spmscan_test_suite(service_shell spmscan_service)

@@ -23,7 +23,7 @@ class DriverIo {
   /// After each write(): every pending fault event — the first latches Fault::kDriverFault;
   /// its unreachable channels stay unreachable, and keep `parked` false (they are not known to
   /// be at park) — then the input rows (the latest into the status), the sensor and the true
-  /// position. Never allocates, blocks or throws.
+  /// position; the rows go to the renderer's play capture. Never allocates, blocks or throws.
   void poll(Driver& d, Renderer& r, Status& st) noexcept;
 
   /// The driver's read-back of its outputs after activate(), when it has one (non-RT).
@@ -31,6 +31,7 @@ class DriverIo {
 
  private:
   std::size_t inputs_;
+  int sensor_x_ = -1, sensor_y_ = -1;  // the sensor's input indices (DriverInfo), −1: none
   std::vector<std::uint64_t> sample_;
   std::vector<double> values_;
   ChannelMask unreachable_ = 0;

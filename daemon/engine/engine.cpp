@@ -63,7 +63,7 @@ Result<bool> check_setup(const EngineSetup& s, const DriverInfo& info) {
 
 bool scan_busy(State s) {
   return s == State::kCorrecting || s == State::kApproach || s == State::kScanning ||
-         s == State::kPaused || s == State::kMoving;
+         s == State::kPaused || s == State::kMoving || s == State::kCalibrating;
 }
 
 // A refusal for the engine's state: kFault while a fault is latched, else kBusy.
@@ -98,6 +98,7 @@ struct Engine::Impl {
   Result<bool> activate();         // the driver's activate() and a fresh report; the error names it
   State effective_state(const Status& s) const;
   Result<bool> send(const Command& c, State expect);
+  Result<bool> play_allowed();
   void start_at(std::array<double, 3> volts, bool amplifier_enable);  // within the hard limits
   Result<std::uint64_t> apply(const Settings& s, const Limits& hard_limits);
 
@@ -138,6 +139,9 @@ struct Engine::Impl {
   std::optional<std::array<double, 3>> initial_outputs;
   bool initial_amplifier = false;
   std::optional<DriverIo> io;  // the driver's faults, inputs, sensor (made in make())
+  // The play handed to the RT thread (play_start), kept alive until its outcome is final (the
+  // RT thread's last access); replaced by the next play. Guarded by command_mu.
+  std::shared_ptr<PlayBuffer> play;
 
   std::size_t lead = 0, fifo = 0;
   // The period state, touched only by whichever thread runs period().
@@ -324,6 +328,7 @@ Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& d
   m.fifo = info.fifo_samples;
   if (m.fifo > 0) m.lead = std::min(m.lead, m.fifo);
   m.renderer = std::make_unique<Renderer>(setup, m.snaps.read(), m.lead);
+  m.renderer->set_input_latency(info.input_latency_samples);
   m.io.emplace(info, std::max(m.lead, m.fifo));
   m.status.store(m.renderer->status());
   if (!setup.output_page_path.empty()) m.page = OutputPage::open(setup.output_page_path);
@@ -638,6 +643,56 @@ Result<bool> Engine::move_to(const MoveRequest& r) {
     }
   }
   return m.send({Command::Kind::kMove, r}, State::kMoving);
+}
+
+namespace {
+
+bool play_final(const std::shared_ptr<PlayBuffer>& p) {
+  if (!p) return true;
+  const PlayOutcome o = p->outcome.load(std::memory_order_acquire);
+  return o != PlayOutcome::kPending && o != PlayOutcome::kRunning;
+}
+
+}  // namespace
+
+// The state a play may start in: idle, no play still running. Under command_mu.
+Result<bool> Engine::Impl::play_allowed() {
+  const State st = effective_state(status.load());
+  if (st == State::kFault) {
+    return state_error(st, "idle",
+                       "a latched fault needs fault.reset (once the outputs are parked)");
+  }
+  if (!play_final(play)) return state_error(State::kCalibrating, "idle", "a play runs already");
+  if (st != State::kIdle) return state_error(st, "idle", "stop the scan or move first");
+  return true;
+}
+
+Result<bool> Engine::play_start(std::shared_ptr<PlayBuffer> play) {
+  Impl& m = *impl_;
+  if (!play) return ParamError{"play", "null", "a drive to play", {}};
+  const DriverInfo& d = m.info;
+  if (!d.has_position_sensor || d.sensor_input_x < 0 || d.sensor_input_y < 0) {
+    return ParamError{"driver", d.name, "a driver with a position sensor (sensor_input_x/y)",
+                      "a play records the sensor; without one, calibrate from images"};
+  }
+  {
+    std::lock_guard lock(m.command_mu);
+    if (auto r = m.play_allowed(); !r) return r;
+  }
+  Limits limits;
+  {
+    std::lock_guard sl(m.settings_mu);
+    limits = m.settings.limits;
+  }
+  // The drive is checked and sized without the command lock: scan.stop never waits behind it.
+  if (auto r = check_play(*play, limits, m.setup.sample_rate_hz); !r) return r;
+  prepare_play(*play);
+  std::lock_guard lock(m.command_mu);
+  if (auto r = m.play_allowed(); !r) return r;
+  Command c{Command::Kind::kPlay, {}, play.get()};
+  if (auto r = m.send(c, State::kCalibrating); !r) return r;
+  m.play = std::move(play);  // freed here, never by the RT thread
+  return true;
 }
 
 void Engine::emergency_stop() {

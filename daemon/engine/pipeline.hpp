@@ -47,6 +47,12 @@ struct LimitStats {
 /// never steps by more than max_step, whatever the stages before did.
 LimitStats limit_channel(std::span<double> v, double lo, double hi, double max_step, double* prev);
 
+/// The largest step of a channel's output from one sample to the next: slew_V_per_s divided by
+/// the sample rate (V). The limits stage limits every step to it; a played drive must keep to it.
+inline double slew_step_V(const ChannelLimits& l, double sample_rate_hz) {
+  return l.slew_V_per_s / sample_rate_hz;
+}
+
 /// Moves *cur towards target by at most max_step; true while it had to limit. The one slew
 /// rule: outputs, limits, cross-fade weight and window sizes all move by it.
 bool slew_towards(double* cur, double target, double max_step);

@@ -7,7 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/result.hpp"
+
 namespace spmscan::engine {
+
+struct Limits;  // engine/settings.hpp
 
 /// How a play ended (or that it has not).
 enum class PlayOutcome : std::uint8_t {
@@ -34,5 +38,12 @@ struct PlayBuffer {
 
   std::size_t size() const { return x_V.size(); }  ///< samples to play
 };
+
+/// The drive's check (non-RT, changes nothing): x_V non-empty, y_V as long, every value finite
+/// and within the X/Y channel limits, every step within the slew rule (slew_step_V), outcome
+/// still pending. The error names "play.x_V[k]" with the value and the allowed range.
+Result<bool> check_play(const PlayBuffer& p, const Limits& limits, double sample_rate_hz);
+/// Sizes sensor_x/y_nm to size(), NaN-filled, and zeroes played and captured (non-RT).
+void prepare_play(PlayBuffer& p);
 
 }  // namespace spmscan::engine

@@ -1,5 +1,5 @@
-// renderer.cpp: the states of the engine (correction, approach, scan, pause, move, park, fault)
-// and the pipeline they drive, block by block.
+// renderer.cpp: the states of the engine (correction, approach, scan, pause, move, play, park,
+// fault) and the pipeline they drive, block by block.
 #include "engine/renderer.hpp"
 
 #include <algorithm>
@@ -13,6 +13,11 @@ namespace {
 
 bool driving(State s) {
   return s == State::kApproach || s == State::kScanning || s == State::kMoving;
+}
+
+// The outputs move on their own drive: a clamp latches kLimit, a long underrun kUnderrun.
+bool moving_drive(State s) {
+  return driving(s) || s == State::kCalibrating;
 }
 
 bool same_window(const WindowConfig& a, const WindowConfig& b) {
@@ -107,6 +112,7 @@ void Renderer::event(Event::Kind k) {
 void Renderer::fault(Fault f) {
   if (state_ == State::kFault) return;
   fault_ = f;
+  play_.finish(PlayOutcome::kFault);
   memory_valid_ = false;
   resumable_ = false;
   move_pending_ = false;
@@ -133,7 +139,7 @@ void Renderer::driver_result(DriverCode c, int queue_full_limit) {
 
 void Renderer::output_lost(std::uint64_t samples, std::uint64_t fault_samples) {
   status_.underrun_samples += samples;
-  const bool moving = drives() || state_ == State::kCorrecting;
+  const bool moving = moving_drive(state_) || state_ == State::kCorrecting;
   if (moving && samples >= fault_samples) {
     fault(Fault::kUnderrun);
     return;
@@ -166,11 +172,14 @@ bool Renderer::command(const Command& c) {
     case K::kStop:
       if (state_ == State::kIdle || state_ == State::kFault || state_ == State::kParking)
         return state_ != State::kFault;
+      play_.finish(PlayOutcome::kStopped);
       memory_valid_ = false;
       resumable_ = false;
       move_pending_ = false;
       set_state(State::kParking);
       return true;
+    case K::kPlay:
+      return start_play(c.play);
     case K::kPause:
       if (state_ != State::kScanning) return false;
       resumable_ = true;
@@ -467,6 +476,35 @@ void Renderer::render_approach(std::size_t n) {
   fill_const({volts_[2].data(), n}, snap_->settings.z_volts_per_nm * win_.plane_at(u0, v0));
 }
 
+// A play is taken only when idle (parked, no fault); the HCE memory is lost with it (the next
+// scan's compulsory correction rebuilds it). The creep model is not reset: it follows the
+// played drive as it follows every non-tracking drive (follow_creep), so it knows the history.
+bool Renderer::start_play(PlayBuffer* p) {
+  if (p == nullptr) return false;
+  if (state_ != State::kIdle) {
+    PlayStage::refuse(p, state_ == State::kFault);
+    return false;
+  }
+  play_.begin(p, input_latency_ + 2 * static_cast<std::uint64_t>(cap_));
+  memory_valid_ = false;
+  resumable_ = false;
+  move_pending_ = false;
+  set_state(State::kCalibrating);
+  return true;
+}
+
+// The played drive: X and Y as given (no window, drift, creep or HCE: the drive is the volts),
+// Z at its park value (retracted), the targets held where they were.
+void Renderer::render_play(std::size_t n) {
+  const Limits& l = snap_->settings.limits;
+  play_.fill(n, sample_, {out_[0], out_[1]},
+             {slew_step_V(l.channel[0], fs_), slew_step_V(l.channel[1], fs_)}, volts_[0].data(),
+             volts_[1].data());
+  fill_const({volts_[2].data(), n}, l.channel[2].park_V);
+  fill_const({tx_.data(), n}, target_.x);
+  fill_const({ty_.data(), n}, target_.y);
+}
+
 void Renderer::render_move(std::size_t n) {
   move_->fill(&move_index_, {px_.data(), n}, {py_.data(), n});
   const WindowConfig& c = win_.config();
@@ -501,6 +539,9 @@ std::size_t Renderer::render_state(State rendering, std::size_t n, double* hce_c
       render_move(n);
       drive_xy(n, hce_clamps);
       break;
+    case State::kCalibrating:
+      render_play(n);
+      break;
     case State::kPaused:
       hold(n, out_);
       break;
@@ -531,6 +572,10 @@ void Renderer::end_state(State rendering) {
   if (rendering == State::kApproach && approach_f_ >= 1.0) set_state(State::kScanning);
   if (rendering == State::kMoving && move_index_ > move_->total_samples())
     set_state(State::kPaused);
+  if (rendering == State::kCalibrating && play_.finished()) {  // then to park, as scan.stop
+    play_.finish(PlayOutcome::kDone);
+    set_state(State::kParking);
+  }
 }
 
 // The limits stage of the three channels; returns the samples clamped.
@@ -541,7 +586,7 @@ std::uint32_t Renderer::limit_outputs(std::size_t n) {
   std::uint32_t clamped = 0;
   for (int c = 0; c < 3; ++c) {
     const LimitStats ls = limit_channel({volts_[c].data(), n}, lo_[c], hi_[c],
-                                        s.settings.limits.channel[c].slew_V_per_s / fs_, &out_[c]);
+                                        slew_step_V(s.settings.limits.channel[c], fs_), &out_[c]);
     clamped += ls.clamped;
     status_.slew_limited_samples += ls.slew_limited;
   }
@@ -578,6 +623,10 @@ void Renderer::publish_status() {
   status_.parked = at_park();
   status_.memory_valid = memory_valid_;
   status_.creep_nm = {creep_[0].creep(), creep_[1].creep()};
+  status_.play_played = play_.played();
+  status_.play_total = play_.total();
+  status_.play_captured = play_.captured();
+  status_.play_outcome = play_.outcome();
 }
 
 std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
@@ -603,7 +652,7 @@ std::size_t Renderer::render(std::size_t n, OutputBlock* block) {
   fill_block(n, block);
   sample_ += n;
   if (driving(rendering) && hce_clamps > 0) fault(Fault::kHceRange);
-  if (driving(rendering) && clamped > 0) fault(Fault::kLimit);
+  if (moving_drive(rendering) && clamped > 0) fault(Fault::kLimit);
   if (state_ == State::kParking && at_park()) set_state(State::kIdle);
   publish_status();
   return n;

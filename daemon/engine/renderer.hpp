@@ -10,6 +10,7 @@
 
 #include "drivers/driver.hpp"
 #include "engine/creep_stage.hpp"
+#include "engine/play_stage.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
 #include "engine/thermal_stage.hpp"
@@ -54,6 +55,16 @@ class Renderer {
   /// while the outputs move latch kUnderrun.
   void output_lost(std::uint64_t samples, std::uint64_t fault_samples);
 
+  /// The driver's input latency (DriverInfo::input_latency_samples): how long a play waits
+  /// beyond the samples in flight for its last sensor rows. Before the first render().
+  void set_input_latency(std::uint32_t samples) { input_latency_ = samples; }
+  /// The input rows the driver delivered this period (DriverIo::poll): a play stores the
+  /// sensor values of its samples (sensor_x/y: the sensor's input indices).
+  void capture(std::span<const std::uint64_t> tags, std::span<const double> values,
+               std::size_t inputs, int sensor_x, int sensor_y) noexcept {
+    play_.capture(tags, values, inputs, sensor_x, sensor_y);
+  }
+
   /// Renders up to `n` samples (at most the capacity) and points `block` at them.
   std::size_t render(std::size_t n, OutputBlock* block);
 
@@ -89,6 +100,8 @@ class Renderer {
   void render_correction(std::size_t n);
   void render_approach(std::size_t n);
   void render_move(std::size_t n);
+  void render_play(std::size_t n);
+  bool start_play(PlayBuffer* p);
   AxisNm sample_of_target(AxisNm t) const;
   std::uint64_t stamp() const;  // the clock for stage timing, 0 when it is off
   void stage(std::uint32_t StageTimes::*field, std::uint64_t t0, std::uint64_t t1);
@@ -109,6 +122,8 @@ class Renderer {
   bool frame_ended_ = false;  // the last scan block ended a frame
   MoveRequest move_req_{};
   std::optional<PointMove> move_;
+  PlayStage play_;  // the drive of State::kCalibrating
+  std::uint32_t input_latency_ = 0;
   std::uint64_t move_index_ = 0;
 
   std::array<HceAxis, 2> hce_;       // RT copies (HceAxis::copy_rt) of the snapshot's axes…

@@ -19,6 +19,8 @@ const char* state_name(State s) {
       return "moving";
     case State::kParking:
       return "parking";
+    case State::kCalibrating:
+      return "calibrating";
     case State::kFault:
       return "fault";
   }

@@ -5,20 +5,22 @@
 #include <cstdint>
 
 #include "drivers/driver.hpp"
+#include "engine/play.hpp"
 #include "scan/drift.hpp"
 
 namespace spmscan::engine {
 
 /// What the engine is doing.
 enum class State : std::uint8_t {
-  kIdle,        ///< outputs at park, amplifier enable off
-  kCorrecting,  ///< compulsory correction: to the saturation point, hold, memory reset
-  kApproach,    ///< from the saturation point to the frame's first sample, along its branch
-  kScanning,    ///< rendering frames
-  kPaused,      ///< holding the last point, history kept
-  kMoving,      ///< move.to in progress (or settling)
-  kParking,     ///< ramping to park (stop, shutdown)
-  kFault,       ///< latched fault: ramping to park, then parked until fault.reset
+  kIdle,         ///< outputs at park, amplifier enable off
+  kCorrecting,   ///< compulsory correction: to the saturation point, hold, memory reset
+  kApproach,     ///< from the saturation point to the frame's first sample, along its branch
+  kScanning,     ///< rendering frames
+  kPaused,       ///< holding the last point, history kept
+  kMoving,       ///< move.to in progress (or settling)
+  kParking,      ///< ramping to park (stop, shutdown)
+  kCalibrating,  ///< playing a precomputed drive (Engine::play_start), the sensor captured
+  kFault,        ///< latched fault: ramping to park, then parked until fault.reset
 };
 const char* state_name(State s);  ///< "idle", "correcting", …
 
@@ -80,8 +82,12 @@ struct Status {
   bool parked = true;                   ///< every output is at its park value
   bool memory_valid = false;            ///< the HCE memory is known (false after park or fault)
   bool resumable = false;               ///< paused within a scan (scan.resume continues it)
-  std::uint64_t commands_done = 0;      ///< commands the RT thread has taken (done or refused)
-  std::uint64_t commands_refused = 0;   ///< of those, refused by the state they met
+  std::uint64_t play_played = 0;        ///< samples of the last play output so far
+  std::uint64_t play_total = 0;         ///< samples of the last play (0: none since start)
+  std::uint64_t play_captured = 0;      ///< sensor rows of it captured
+  PlayOutcome play_outcome = PlayOutcome::kPending;  ///< how it ended (pending: none yet)
+  std::uint64_t commands_done = 0;     ///< commands the RT thread has taken (done or refused)
+  std::uint64_t commands_refused = 0;  ///< of those, refused by the state they met
   // The driver beyond its outputs (engine/driver_io.cpp).
   DriverFaultKind driver_fault = DriverFaultKind::kNone;  ///< the first fault event's kind
   std::uint64_t driver_fault_sample = 0;                  ///< and its sample index

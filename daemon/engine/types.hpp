@@ -4,6 +4,7 @@
 
 #include <cstdint>
 
+#include "engine/play.hpp"
 #include "engine/status.hpp"
 
 namespace spmscan::engine {
@@ -19,9 +20,12 @@ struct MoveRequest {
 
 /// A request from the API thread to the RT thread (through the command ring).
 struct Command {
-  enum class Kind : std::uint8_t { kStart, kStop, kPause, kResume, kMove, kFaultReset };
+  enum class Kind : std::uint8_t { kStart, kStop, kPause, kResume, kMove, kFaultReset, kPlay };
   Kind kind = Kind::kStop;  ///< what to do
   MoveRequest move{};       ///< kMove only
+  /// kPlay only: the drive to play. The engine keeps its owner alive until the RT thread set a
+  /// final outcome; the RT thread never frees it.
+  PlayBuffer* play = nullptr;
 };
 
 /// One RT event for the API thread's log.

@@ -48,6 +48,15 @@ json driver_status_json(const engine::Status& s, const DriverInfo& info) {
           {"inputs", inputs}};
 }
 
+// The last drive played (Engine::play_start, the calibration run): null before the first.
+json play_json(const engine::Status& s) {
+  if (s.play_total == 0) return nullptr;
+  return {{"played", s.play_played},
+          {"total", s.play_total},
+          {"captured", s.play_captured},
+          {"outcome", engine::play_outcome_name(s.play_outcome)}};
+}
+
 json stage_json(const engine::StageTimes& t) {
   return {{"trajectory_ns", t.trajectory_ns},
           {"window_ns", t.window_ns},
@@ -195,6 +204,7 @@ json status_of(const Context& ctx, const engine::Status& s) {
         {"last_sample", s.frame_correction_sample},
         {"estimate_nm", s.correction_estimate_nm},
         {"feedback_hold", false}}},
+      {"play", play_json(s)},
       {"clamped_samples", s.clamped_samples},
       {"slew_limited_samples", s.slew_limited_samples},
       {"last_run", last_run_json(ctx.engine)},

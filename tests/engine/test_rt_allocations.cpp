@@ -1,5 +1,6 @@
 // test_rt_allocations.cpp: the RT thread allocates (and frees) nothing after it starts, across
-// a scan with window changes, HCE toggling, pause/resume, a move, an emergency stop and reset.
+// a scan with window changes, HCE toggling, pause/resume, a move, an emergency stop and reset,
+// and across plays (done, stopped, emergency-stopped) with their sensor capture.
 #include <gtest/gtest.h>
 
 #include <stdlib.h>
@@ -7,6 +8,7 @@
 #include <filesystem>
 
 #include "common/alloc_counter.hpp"
+#include "drivers/sim_driver.hpp"
 #include "engine/output_page.hpp"
 #include "engine/rt_thread.hpp"
 #include "engine_fixture.hpp"
@@ -181,6 +183,66 @@ TEST(RtAllocations, NoneWithCreepThermalAndFrameCorrections) {
   EXPECT_EQ(st.fault, engine::Fault::kNone);
   EXPECT_NE(st.creep_nm[0], 0.0);
   EXPECT_GE(st.frame_corrections, 1u);
+  EXPECT_EQ(test::watched_calls(), 0u);
+}
+
+// Plays on the sim driver (its sensor rows captured every period): one to its end, one stopped,
+// one ended by an emergency stop, then the reset and a scan — nothing allocated or freed.
+TEST(RtAllocations, NoneInTheRtThreadAcrossPlays) {
+  ClearHook clear;
+  engine::set_rt_thread_hook([] { test::watch_this_thread(); });
+  test::reset_watched();
+  SimDriver sim;
+  engine::EngineSetup setup = quick_setup();
+  setup.lead_periods = 16;
+  auto info =
+      sim.configure(nlohmann::json{{"piezo", {{"mechanics", false}}}}, setup.sample_rate_hz);
+  ASSERT_TRUE(info.ok()) << info.error().message();
+  auto made = engine::Engine::make(setup, sim, info.value(), quick_settings());
+  ASSERT_TRUE(made.ok()) << made.error().message();
+  engine::Engine& e = *made.value();
+  ASSERT_TRUE(e.start().ok());
+  auto wait = [&e](const std::function<bool(const Status&)>& pred) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < end && !pred(e.status()))
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return pred(e.status());
+  };
+  auto drive = [] {  // 0.1 s: to 20 V and back
+    auto p = std::make_shared<engine::PlayBuffer>();
+    for (int k = 0; k < 2000; ++k) {
+      p->x_V.push_back(0.02 * (k < 1000 ? k : 2000 - k));
+      p->y_V.push_back(-0.5 * p->x_V.back());
+    }
+    return p;
+  };
+  auto ended = [](const engine::PlayBuffer& p) {
+    const auto o = p.outcome.load();
+    return o != engine::PlayOutcome::kPending && o != engine::PlayOutcome::kRunning;
+  };
+  auto done = drive();
+  ASSERT_TRUE(e.play_start(done).ok());
+  ASSERT_TRUE(wait([&](const Status& st) { return ended(*done) && st.state == State::kIdle; }));
+  EXPECT_EQ(done->outcome.load(), engine::PlayOutcome::kDone);
+  EXPECT_EQ(done->captured.load(), done->size());
+  auto stopped = drive();
+  ASSERT_TRUE(e.play_start(stopped).ok());
+  ASSERT_TRUE(wait([](const Status& st) { return st.play_played > 500; }));
+  ASSERT_TRUE(e.scan_stop().ok());
+  ASSERT_TRUE(wait([&](const Status& st) { return ended(*stopped) && st.state == State::kIdle; }));
+  EXPECT_EQ(stopped->outcome.load(), engine::PlayOutcome::kStopped);
+  auto faulted = drive();
+  ASSERT_TRUE(e.play_start(faulted).ok());
+  ASSERT_TRUE(wait([](const Status& st) { return st.play_played > 500; }));
+  e.emergency_stop();
+  ASSERT_TRUE(wait([](const Status& st) { return st.state == State::kFault && st.parked; }));
+  EXPECT_EQ(faulted->outcome.load(), engine::PlayOutcome::kFault);
+  ASSERT_TRUE(e.fault_reset().ok());
+  ASSERT_TRUE(wait([](const Status& st) { return st.state == State::kIdle; }));
+  ASSERT_TRUE(e.scan_start().ok());
+  ASSERT_TRUE(wait([](const Status& st) { return st.state == State::kScanning; }));
+  e.shutdown();
+  EXPECT_EQ(e.status().fault, engine::Fault::kNone);
   EXPECT_EQ(test::watched_calls(), 0u);
 }
 

@@ -106,9 +106,12 @@ class Engine {
   /// force, or with a step beyond the slew limit (the error names "play.x_V[k]" with the value
   /// and the range). The RT thread ramps from park to the first sample at the slew limit
   /// (State::kCalibrating), plays every sample, waits for the input latency, then ramps to park.
-  /// scan_stop() ends it (kStopped); a fault ends it (kFault). The HCE memory is invalid after it.
+  /// scan_stop() ends it (kStopped); a fault ends it (kFault), also one that latched before the
+  /// RT thread took it. The HCE memory is invalid after it; the creep feed-forward follows the
+  /// played drive (through the linear gain, as in parking), so it knows that history. Progress:
+  /// Status::play_played/play_total/play_captured/play_outcome.
   Result<bool> play_start(std::shared_ptr<PlayBuffer> play);
-  void emergency_stop();                       ///< latch kEmergencyStop: ramp to park, enable off
+  void emergency_stop();       ///< latch kEmergencyStop: ramp to park, enable off
   Result<bool> fault_reset();  ///< clear a latched fault once parked; memory is rebuilt at start
 
   /// The latest status (seqlock copy; never blocks the RT thread).

@@ -248,6 +248,26 @@ TEST(EnginePlay, EmergencyStopEndsItInFaultAndResetsNothingElse) {
   EXPECT_EQ(rig.engine->status().play_outcome, PlayOutcome::kFault);
 }
 
+// The play goes through the limits stage as every drive does: limits narrowed below the drive
+// while it plays clamp it, and the clamp latches kLimit.
+TEST(EnginePlay, ALimitNarrowedWhileItPlaysLatchesTheLimitFault) {
+  PlayRig rig;
+  auto p = small_play();
+  for (double& v : p->x_V)
+    v *= 1.4;  // to ±140 V, within ±150 V and 1 V a sample
+  ASSERT_TRUE(rig.engine->play_start(p).ok());
+  ASSERT_TRUE(rig.run_until([](const Status& st) { return st.state == State::kCalibrating; }));
+  engine::Settings s = rig.engine->settings();
+  s.limits.channel[0].min_V = -120.0;  // the frame (its correction to ±100 V) stays inside
+  s.limits.channel[0].max_V = 120.0;
+  auto applied = rig.engine->apply(s);
+  ASSERT_TRUE(applied.ok()) << applied.error().message();
+  ASSERT_TRUE(rig.run_until([&](const Status&) { return final_outcome(*p); }));
+  EXPECT_EQ(p->outcome.load(), PlayOutcome::kFault);
+  EXPECT_EQ(rig.engine->status().fault, engine::Fault::kLimit);
+  EXPECT_LT(p->played.load(), p->size());
+}
+
 TEST(EnginePlay, AScanAfterAPlayStartsWithTheCompulsoryCorrection) {
   engine::Settings s = quick_settings();
   s.creep = {engine::CreepSettings{}, engine::CreepSettings{}};

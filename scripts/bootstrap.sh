@@ -11,6 +11,7 @@ packages=(
   libcli11-dev libcairo2-dev fonts-dejavu-core
   clang-format
   systemd python3
+  python3-pymodbus python3-serial python3-serial-asyncio socat mbpoll
 )
 
 missing=()

@@ -140,6 +140,8 @@ class Server {
     return nlohmann::json::parse(in);
   }
   int port() const { return port_; }
+  /// The arguments of the next start() (a restart on the same port or device).
+  void set_extra(std::vector<std::string> extra) { extra_ = std::move(extra); }
   std::string log() const {
     std::ifstream in(dir_ / "server.log");
     std::stringstream s;

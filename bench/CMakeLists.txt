@@ -30,3 +30,7 @@ target_link_libraries(bench_daemon PRIVATE spmscan_scan nlohmann_json::nlohmann_
 add_executable(load_client load_client.cpp)
 target_include_directories(load_client PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(load_client PRIVATE nlohmann_json::nlohmann_json)
+
+# The Modbus driver against pymodbus on loopback, beside a bare libmodbus loop (bench/run.sh).
+add_executable(bench_modbus bench_modbus.cpp)
+target_link_libraries(bench_modbus PRIVATE spmscan_drivers PkgConfig::MODBUS nlohmann_json::nlohmann_json)

@@ -21,3 +21,6 @@ bash bench/underrun.sh build-bench
 # Load: 64 clients flooding status.get and a stalled subscriber at 100 kHz on the sim driver (≈ 1 min).
 cmake --build build-bench -j"$(nproc)" --target load_client >&2
 bash bench/load.sh build-bench
+# Modbus: set-point rate and round trip against pymodbus on loopback, beside a bare libmodbus loop.
+cmake --build build-bench -j"$(nproc)" --target bench_modbus >&2
+./build-bench/bench/bench_modbus tests/drivers/modbus_server.py

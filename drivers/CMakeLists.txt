@@ -5,5 +5,5 @@ target_include_directories(spmscan_drivers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmscan_drivers PUBLIC spmscan_sim spmscan_scan spmscan_rt
                       nlohmann_json::nlohmann_json Threads::Threads)
 # The Modbus driver (modbus_*.cpp): libmodbus, TCP and RTU.
-pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET GLOBAL libmodbus)
 target_link_libraries(spmscan_drivers PRIVATE PkgConfig::MODBUS)

@@ -71,12 +71,15 @@ DriverCode ModbusDriver::activate() {
   }
   status_.connected = true;
   status_.has_read_back = config_.read_back;
+  rtt_s_.assign(kRttWindow, 0.0f);
+  rtt_count_ = 0;
   accepted_.store(0);
   done_.store(0);
   pending_.store(0);
   rt_error_.store(nullptr);
   stop_.store(false);
   paced_ = false;
+  dry_ = true;
   next_status_ns_ = 0;
   thread_ = std::thread([this] { run(); });
   active_.store(true, std::memory_order_release);
@@ -144,6 +147,19 @@ std::string ModbusDriver::last_error() const {
 ModbusLinkStatus ModbusDriver::link_status() const {
   std::lock_guard lock(status_mutex_);
   return status_;
+}
+
+double ModbusDriver::round_trip_quantile(double q) const {
+  std::vector<float> v;
+  {
+    std::lock_guard lock(status_mutex_);
+    v.assign(rtt_s_.begin(), rtt_s_.begin() + std::min(rtt_count_, kRttWindow));
+  }
+  if (v.empty()) return 0.0;
+  const auto k =
+      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
 }
 
 void ModbusDriver::raise(DriverFaultKind kind, std::uint64_t sample) noexcept {
@@ -216,7 +232,9 @@ void ModbusDriver::write_next(const SetPoint& p) {
   const auto period = static_cast<std::int64_t>(1e9 / sample_rate_hz_);
   std::int64_t now = now_ns();
   std::int64_t due = t0_ns_ + static_cast<std::int64_t>(p.sample - k0_) * period;
-  if (!paced_ || p.sample < k0_ || due < now - period) {  // first sample, or the queue ran dry
+  // Restart the schedule at the first sample, or when the queue ran dry and this sample came
+  // late (the producer's gap). A slow reply only delays: the samples after it catch up.
+  if (!paced_ || p.sample < k0_ || (dry_ && due < now - period)) {
     if (paced_) {
       std::lock_guard lock(status_mutex_);
       ++status_.late;
@@ -226,13 +244,17 @@ void ModbusDriver::write_next(const SetPoint& p) {
     k0_ = p.sample;
     due = now;
   }
+  dry_ = false;
   if (due > now) sleep_until_ns(due);
   LinkError e;
+  const std::int64_t t = now_ns();
   if (!link_->write(p.volts, &e)) {
     fail(e, p.sample);
   } else {
+    const auto rtt = static_cast<float>(static_cast<double>(now_ns() - t) * 1e-9);
     std::lock_guard lock(status_mutex_);
     ++status_.written;
+    rtt_s_[rtt_count_++ % kRttWindow] = rtt;
   }
   done_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -285,6 +307,7 @@ void ModbusDriver::run() {
     } else if (stopping) {
       break;
     } else {
+      dry_ = true;
       sleep_until_ns(now_ns() + kIdlePollNs);
     }
     if (link_->connected()) poll_status();

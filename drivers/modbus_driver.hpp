@@ -9,6 +9,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "drivers/driver.hpp"
 #include "drivers/modbus_config.hpp"
@@ -29,9 +30,9 @@ struct ModbusLinkStatus {
   std::uint64_t attempts = 0;    ///< reconnection attempts since the last loss
   double backoff_s = 0.0;        ///< the wait before the next attempt
   std::uint64_t written = 0;     ///< samples written to the module since activate()
-  std::uint64_t late = 0;        ///< samples that came after their due time (pacing restarted)
-  bool has_read_back = false;    ///< read_back holds the set-point registers as read
-  std::array<double, kChannels> read_back{};            ///< at activate(), or at a reconnect
+  std::uint64_t late = 0;  ///< samples that came late after the queue ran dry (pacing restarted)
+  bool has_read_back = false;                 ///< read_back holds the set-point registers as read
+  std::array<double, kChannels> read_back{};  ///< at activate(), or at a reconnect
   std::array<int, modbus::kStatusKinds> status_bits{};  ///< the status bits as last read
   std::string last_error;                               ///< the latest failure, with where and why
 };
@@ -62,6 +63,10 @@ class ModbusDriver final : public Driver {
   std::string last_error() const override;
 
   ModbusLinkStatus link_status() const;  ///< a copy (non-RT)
+  /// The q-quantile (0 … 1) of the last kRttWindow set-point writes' round trips, seconds;
+  /// 0 before any write (non-RT).
+  double round_trip_quantile(double q) const;
+  static constexpr std::size_t kRttWindow = 4096;
 
  private:
   struct SetPoint {
@@ -91,9 +96,12 @@ class ModbusDriver final : public Driver {
   std::int64_t t0_ns_ = 0;  // pacing: sample k0 is due at t0 (I/O thread only)
   std::uint64_t k0_ = 0;
   bool paced_ = false;
+  bool dry_ = true;  // the ring was found empty since the last sample written
   std::int64_t next_status_ns_ = 0, next_attempt_ns_ = 0;
   mutable std::mutex status_mutex_;  // never taken by the RT thread
   ModbusLinkStatus status_;
+  std::vector<float> rtt_s_;  // ring of round trips (guarded by status_mutex_)
+  std::size_t rtt_count_ = 0;
 };
 
 }  // namespace spmscan

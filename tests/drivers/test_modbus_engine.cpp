@@ -84,6 +84,9 @@ struct Rig {
   explicit Rig(std::vector<std::string> extra = {}) : server(std::move(extra)) {
     setup.sample_rate_hz = kRate;
     setup.rt_priority = 0;  // the outcome, not the timing, is under test
+    setup.period_s = 0.01;  // this shared VM stalls threads at times: 300 samples ahead
+    setup.lead_periods = 30;
+    setup.underrun_fault_s = 1.0;
   }
   bool make(engine::Settings settings = engine_test::quick_settings()) {
     auto i = driver.configure(options(server.port()), kRate);

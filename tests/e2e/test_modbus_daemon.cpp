@@ -47,10 +47,14 @@ TEST_F(ModbusDaemon, ScansFromTheExampleConfigAndLatchesALostLink) {
   ASSERT_FALSE(
       wait_status([](const json& s) { return s["outputs"].value("parked", false); }, 30s, "parked")
           .is_null());
-  const json d = server.dump();
-  ASSERT_GT(d["writes"].size(), 1000u);          // a frame's worth of samples at 1 kHz
+  // Parked as rendered; the samples in flight (the lead) reach the module just after.
   const json park = {0, {32768, 32768, 32768}};  // 0 V in ±300 V and ±10 V over 0 … 65535
-  EXPECT_EQ(d["writes"].back(), park);
+  json d;
+  EXPECT_TRUE(modbus_test::wait_for([&] {
+    d = server.dump();
+    return !d["writes"].empty() && d["writes"].back() == park;
+  })) << d["writes"].back();
+  ASSERT_GT(d["writes"].size(), 1000u);  // a frame's worth of samples at 1 kHz
   std::set<int> xs;
   for (const json& w : d["writes"])
     xs.insert(w[1][0].get<int>());

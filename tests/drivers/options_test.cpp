@@ -20,11 +20,11 @@ ParamError configure_error(const std::string& driver, const json& options, doubl
 
 TEST(DriverRegistry, MakesEachNamedDriverAndNothingElse) {
   EXPECT_EQ(driver_names(), "file, modbus, null, sim");
-  for (const char* name : {"file", "null", "sim"}) {
+  for (const char* name : {"file", "modbus", "null", "sim"}) {
     auto d = make_driver(name);
     ASSERT_NE(d, nullptr) << name;
   }
-  EXPECT_EQ(make_driver("modbus"), nullptr);
+  EXPECT_EQ(make_driver("no_such_driver"), nullptr);
 }
 
 TEST(DriverOptions, DefaultsAreDeclaredInTheInfo) {

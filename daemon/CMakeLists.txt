@@ -37,7 +37,7 @@ spmscan_daemon_lib(spmscan_config FOLDERS config
 # spmscan_api: persistence and the API methods on the engine.
 spmscan_daemon_lib(spmscan_api FOLDERS api
                    LINK spmscan_config spmscan_codec spmscan_engine spmscan_rpc spmscan_schema
-                        spmscan_fit)
+                        spmscan_fit spmscan_calib)
 
 # spmscan_service: the service shell (signals, systemd notify, logging, the app that wires it).
 spmscan_daemon_lib(spmscan_service FOLDERS service

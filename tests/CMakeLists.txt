@@ -44,7 +44,7 @@ endif()
 spmscan_test_suite(drivers spmscan_drivers spmscan_engine)
 spmscan_test_suite(engine spmscan_engine)
 spmscan_test_suite(rpc spmscan_rpc)
-spmscan_test_suite(service spmscan_api)
+spmscan_test_suite(service spmscan_api spmscan_sim)
 spmscan_test_suite(service_shell spmscan_service)
 
 foreach(suite test_sim test_drivers test_engine)

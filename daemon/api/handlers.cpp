@@ -3,6 +3,7 @@
 
 #include "codec/settings_json.hpp"
 
+#include <cctype>
 #include <utility>
 
 namespace spmscan::api {
@@ -54,6 +55,20 @@ std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& con
     return std::nullopt;
   }
   return p;
+}
+
+std::string read_profile_name(config::Fields& f, const std::string& key) {
+  const std::string allowed = "1 … 64 characters of A–Z, a–z, 0–9, '_', '.', '-'";
+  const json& v = config::required(f, key, allowed);
+  if (!v.is_string()) config::refuse(f.path(key), v, allowed, "not a string");
+  const std::string name = v.get<std::string>();
+  bool ok = !name.empty() && name.size() <= kMaxProfileNameLength;
+  for (const char ch : name) {
+    ok =
+        ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '-');
+  }
+  if (!ok) config::refuse(f.path(key), v, allowed);
+  return name;
 }
 
 config::Fields params_of(const json& params) {

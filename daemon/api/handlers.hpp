@@ -37,14 +37,21 @@ std::optional<config::ModelProfile> find_profile(const config::DaemonConfig& con
                                                  const Persistence& persistence,
                                                  const std::string& name);
 
+/// The longest profile name.
+inline constexpr std::size_t kMaxProfileNameLength = 64;
+/// The required member `key` as a profile name: 1 … 64 of [A-Za-z0-9_.-], so that names are
+/// safe in files and messages (model.profiles, calibrate.run).
+std::string read_profile_name(config::Fields& f, const std::string& key = "name");
+
 /// Refuses any params but an object or null/absent (the methods take named params only).
 config::Fields params_of(const nlohmann::json& params);
 
 /// Registration of each module's methods.
-void register_info(rpc::Server& server, Context& ctx);   ///< server.info, status.get
-void register_scan(rpc::Server& server, Context& ctx);   ///< scan.*, move.to
-void register_model(rpc::Server& server, Context& ctx);  ///< model.* but model.fit*
-void register_fit(rpc::Server& server, Context& ctx);    ///< model.fit, model.fit.cancel
-void register_state(rpc::Server& server, Context& ctx);  ///< drift.*, limits.*, state, faults
+void register_info(rpc::Server& server, Context& ctx);       ///< server.info, status.get
+void register_scan(rpc::Server& server, Context& ctx);       ///< scan.*, move.to
+void register_model(rpc::Server& server, Context& ctx);      ///< model.* but model.fit*
+void register_fit(rpc::Server& server, Context& ctx);        ///< model.fit, model.fit.cancel
+void register_state(rpc::Server& server, Context& ctx);      ///< drift.*, limits.*, state, faults
+void register_calibrate(rpc::Server& server, Context& ctx);  ///< calibrate.run, status, cancel
 
 }  // namespace spmscan::api

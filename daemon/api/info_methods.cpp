@@ -10,6 +10,7 @@
 #include <string>
 #include <type_traits>
 
+#include "api/calibrate_job.hpp"
 #include "api/handlers.hpp"
 #include "rpc/dispatch.hpp"
 
@@ -199,6 +200,7 @@ json status_of(const Context& ctx, const engine::Status& s) {
       {"slew_limited_samples", s.slew_limited_samples},
       {"last_run", last_run_json(ctx.engine)},
       {"fit", ctx.fit->status()},  // the model.fit in progress, or null
+      {"calibration", ctx.calib ? ctx.calib->brief() : json(nullptr)},  // calibrate.* {state, progress}
   };
 }
 

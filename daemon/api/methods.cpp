@@ -53,6 +53,7 @@ void register_methods(rpc::Server& server, Context& ctx) {
   register_model(server, ctx);
   register_fit(server, ctx);
   register_state(server, ctx);
+  register_calibrate(server, ctx);
 }
 
 engine::Settings initial_settings(const config::DaemonConfig& config, Persistence& persistence,

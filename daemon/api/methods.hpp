@@ -18,6 +18,8 @@
 
 namespace spmscan::api {
 
+class CalibJob;
+
 /// What the methods act on. The caller (main) owns every member. Work methods (and the SIGHUP
 /// reload) run on the request worker only, one at a time, so config and persistence need no
 /// lock; control methods (API thread) touch only the engine's thread-safe control calls.
@@ -32,6 +34,9 @@ struct Context {
   std::function<void(const std::string&)> warn = nullptr;
   /// The model.fit in progress (status.get shows it, model.fit.cancel stops it).
   std::shared_ptr<FitJob> fit = std::make_shared<FitJob>();
+  /// The calibration run (calibrate.*; register_methods makes it on the engine when null).
+  /// Last: destroyed first, it stops and joins its thread while the rest is still there.
+  std::shared_ptr<CalibJob> calib = nullptr;
 };
 
 /// Registers every method (server.info, status.get, scan.*, move.to, model.*, drift.*,

@@ -1,5 +1,4 @@
 // model_methods.cpp: model.get/set and model.profiles (list, select, save, delete).
-#include <cctype>
 #include <optional>
 
 #include "api/handlers.hpp"
@@ -13,8 +12,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::size_t kMaxNameLength = 64;
-
 // A profile saved through the API (a configured name is never one).
 std::optional<config::ModelProfile> saved_profile(const Context& c, const std::string& name) {
   if (c.config.profiles.count(name) != 0) return std::nullopt;
@@ -24,21 +21,6 @@ std::optional<config::ModelProfile> saved_profile(const Context& c, const std::s
 // A configured or saved profile.
 std::optional<config::ModelProfile> find_profile(const Context& c, const std::string& name) {
   return find_profile(c.config, c.persistence, name);
-}
-
-// Profile names: 1 … 64 of [A-Za-z0-9_.-], so that they are safe in files and messages.
-std::string read_name(config::Fields& f) {
-  const std::string allowed = "1 … 64 characters of A–Z, a–z, 0–9, '_', '.', '-'";
-  const json& v = config::required(f, "name", allowed);
-  if (!v.is_string()) config::refuse(f.path("name"), v, allowed, "not a string");
-  const std::string name = v.get<std::string>();
-  bool ok = !name.empty() && name.size() <= kMaxNameLength;
-  for (const char ch : name) {
-    ok =
-        ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '-');
-  }
-  if (!ok) config::refuse(f.path("name"), v, allowed);
-  return name;
 }
 
 json model_reply(const Context& c, const engine::Settings& s) {
@@ -95,7 +77,7 @@ json profiles(const json& params, Context& c) {
     f.finish();
     return profiles_list(c);
   }
-  const std::string name = read_name(f);
+  const std::string name = read_profile_name(f);
   engine::Settings next = c.engine.settings();
   if (action == "select") {
     f.finish();

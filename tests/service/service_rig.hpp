@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,9 +49,12 @@ inline config::DaemonConfig rig_config(const std::string& state_dir) {
   return cfg;
 }
 
-/// Engine + server + context, as main builds them.
+/// Engine + server + context, as main builds them (`tweak` may change the config first, e.g.
+/// the sim driver for a position sensor).
 struct Rig {
-  explicit Rig(bool start = false) : cfg(rig_config(dir.path())), persistence(cfg.state_dir) {
+  explicit Rig(bool start = false, const std::function<void(config::DaemonConfig&)>& tweak = {})
+      : cfg(rig_config(dir.path())), persistence(cfg.state_dir) {
+    if (tweak) tweak(cfg);
     driver = make_driver(cfg.driver);
     auto info = driver->configure(cfg.driver_options, cfg.setup.sample_rate_hz);
     EXPECT_TRUE(info.ok()) << info.error().message();

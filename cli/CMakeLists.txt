@@ -4,6 +4,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_executable(spmscan
   main.cpp
+  client_calibrate.cpp
   client_command.cpp
   client_commands.cpp
   client_connection.cpp

@@ -107,6 +107,7 @@ void add_client_commands(CLI::App& app, ClientRun& run) {
   add_scan_commands(app, run);
   add_model_commands(app, run);
   add_settings_commands(app, run);
+  add_calibrate_command(app, run);
 
   CLI::App* state = app.add_subcommand("state", "the engine's state (spmscand)");
   state->require_subcommand(1);

@@ -30,6 +30,8 @@ void add_client_commands(CLI::App& app, ClientRun& run);
 void add_scan_commands(CLI::App& app, ClientRun& run);
 /// `spmscan model …`.
 void add_model_commands(CLI::App& app, ClientRun& run);
+/// `spmscan calibrate PROFILE`: a calibration run followed with a progress bar.
+void add_calibrate_command(CLI::App& app, ClientRun& run);
 /// `spmscan drift …` and `spmscan limits …`.
 void add_settings_commands(CLI::App& app, ClientRun& run);
 

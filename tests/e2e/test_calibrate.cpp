@@ -73,6 +73,9 @@ TEST_F(CalibrateTest, ARunSavesAProfileThatCompensatesTheTruePositionBetterThanT
   // The default profile with the HCE off: the linear drive.
   ASSERT_FALSE(ok("model.profiles", {{"action", "select"}, {"name", "default"}}).is_null());
   ASSERT_FALSE(ok("model.set", {{"hce_enabled", false}}).is_null());
+  ASSERT_FALSE(wait_status([](const json& st) { return number(st, "/hce/blend") == 0.0; }, 20s,
+                           "HCE cross-faded off")
+                   .is_null());
   ASSERT_FALSE(scan_frames(1, 60s).is_null());
   ASSERT_EQ(stop(), 0);
   marks[2] = UINT64_MAX;

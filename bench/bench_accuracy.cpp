@@ -161,6 +161,7 @@ Identified calibrate(SimPiezo sim) {
   const CalibSequence seq = must(calib_sequence({.sample_rate_hz = kRate}), "calibration sequence");
   std::vector<double> sensor;
   sensor.reserve(seq.drive.size());
+  sim.reset_at(seq.drive[0]);  // at rest where the drive starts, as the sim driver opens
   for (double v : seq.drive) {
     sim.step(v);
     sensor.push_back(sim.sensor());
@@ -210,9 +211,59 @@ class AxisDrive {
   std::optional<CreepModel> creep_;
 };
 
+// true − intended over a frame's image samples, and what it is made of: a constant offset, a
+// gain (e per axis regressed on the target about the window's centre) and the rest (the shape:
+// minor loops, creep within the frame, noise).
 struct Residual {
   double rms_percent = 0, max_percent = 0;
   double mean_x_nm = 0, mean_y_nm = 0;  // the constant part of true − intended over the frame
+  double gain_x = 0, gain_y = 0;        // d(error)/d(target) per axis, fraction
+  double shape_rms_percent = 0;         // RMS left after removing the offset and the gain
+};
+
+// Accumulates the errors of a frame for Residual.
+class ResidualSum {
+ public:
+  void add(double tx, double ty, double ex, double ey) {
+    axis_[0].add(tx, ex);
+    axis_[1].add(ty, ey);
+    sum2_ += ex * ex + ey * ey;
+    worst_ = std::max(worst_, std::sqrt(ex * ex + ey * ey));
+  }
+  Residual result(double size_nm) const {
+    const double n = axis_[0].n;
+    Residual r{100.0 * std::sqrt(sum2_ / n) / size_nm,
+               100.0 * worst_ / size_nm,
+               axis_[0].mean_e(),
+               axis_[1].mean_e(),
+               axis_[0].gain(),
+               axis_[1].gain()};
+    r.shape_rms_percent = 100.0 * std::sqrt((axis_[0].rest2() + axis_[1].rest2()) / n) / size_nm;
+    return r;
+  }
+
+ private:
+  struct Axis {  // least squares e = mean + gain·(t − mean t)
+    double n = 0, st = 0, se = 0, stt = 0, ste = 0, see = 0;
+    void add(double t, double e) {
+      n += 1;
+      st += t;
+      se += e;
+      stt += t * t;
+      ste += t * e;
+      see += e * e;
+    }
+    double mean_e() const { return se / n; }
+    double var_t() const { return stt - st * st / n; }
+    double cov() const { return ste - st * se / n; }
+    double gain() const { return var_t() > 0 ? cov() / var_t() : 0.0; }
+    double rest2() const {  // Σ (e − fit)²
+      const double vee = see - se * se / n;
+      return std::max(0.0, vee - (var_t() > 0 ? cov() * cov() / var_t() : 0.0));
+    }
+  };
+  Axis axis_[2];
+  double sum2_ = 0, worst_ = 0;
 };
 
 Raster bench_raster() {
@@ -277,25 +328,17 @@ std::vector<Residual> scan(const WindowConfig& wc, Physics physics, const Identi
   std::vector<RasterTag> tag(frame);
   std::vector<Residual> out;
   for (int f = 0; f < frames; ++f) {
-    double sum2 = 0, worst = 0, sx = 0, sy = 0;
-    std::size_t count = 0;
+    ResidualSum sum;
     raster.fill(st, u, v, tag);
     for (std::size_t i = 0; i < frame; ++i) {
       const AxisNm target = win.at(u[i], v[i]);
       drive(target.x, target.y);
       if (tag[i].flags & RasterFlag::kImage) {
-        const double ex = px.true_displacement() - target.x;
-        const double ey = py.true_displacement() - target.y;
-        sum2 += ex * ex + ey * ey;
-        sx += ex;
-        sy += ey;
-        worst = std::max(worst, std::sqrt(ex * ex + ey * ey));
-        ++count;
+        sum.add(target.x, target.y, px.true_displacement() - target.x,
+                py.true_displacement() - target.y);
       }
     }
-    const double n = static_cast<double>(count);
-    out.push_back(
-        {100.0 * std::sqrt(sum2 / n) / wc.size_x_nm, 100.0 * worst / wc.size_x_nm, sx / n, sy / n});
+    out.push_back(sum.result(wc.size_x_nm));
   }
   return out;
 }
@@ -317,6 +360,15 @@ const Case kCases[] = {
       .rotation_rad = M_PI / 6}},
 };
 constexpr int kFrames = 10;
+
+// What a residual is made of (Residual), and how its offset grew from frame 2 to `last`.
+nlohmann::json parts(const Residual& r, const Residual& last) {
+  return {{"offset_xy_nm", {r.mean_x_nm, r.mean_y_nm}},
+          {"gain_xy", {r.gain_x, r.gain_y}},
+          {"shape_rms", r.shape_rms_percent},
+          {"offset_growth_to_frame10_xy_nm",
+           {last.mean_x_nm - r.mean_x_nm, last.mean_y_nm - r.mean_y_nm}}};
+}
 
 void identification_figures(const std::string& tag, const Identified& ix, const Identified& iy,
                             double p) {
@@ -354,10 +406,11 @@ void calibrated_figures(Physics physics) {
   for (const Case& c : kCases) {
     const auto comp = scan(c.w, physics, ix, iy, true, -1.0, kFrames);
     const auto lin = scan(c.w, physics, ix, iy, false, 1.0, kFrames);
-    const std::string name = tag + "_" + c.name;
     const int last = kFrames - 1;
+    const std::string name = tag + "_" + c.name;
     nlohmann::json extra = model;
-    extra["mean_error_xy_nm"] = {comp[1].mean_x_nm, comp[1].mean_y_nm};
+    extra["parts"] = parts(comp[1], comp[last]);
+    extra["parts_frame10"] = parts(comp[last], comp[last]);
     report(name + "_residual_rms", comp[1].rms_percent, "% of span", lin[1].rms_percent, linear,
            extra);
     report(name + "_residual_max", comp[1].max_percent, "% of span", lin[1].max_percent, linear);
@@ -486,11 +539,14 @@ void fit_figures(const std::string& path) {
 int main(int argc, char** argv) {
   std::string data = "../shared/data/piezo-150V-1Hz.csv";
   if (argc > 1) data = argv[1];
-  compensation_figures(Physics::kHysteresis);
-  compensation_figures(Physics::kAllEffects);
-  compensation_figures(Physics::kPlay);
-  calibrated_figures(Physics::kHysteresis);
-  calibrated_figures(Physics::kAllEffects);
-  fit_figures(data);
+  // An optional second argument runs only the groups whose tag starts with it.
+  const std::string only = argc > 2 ? argv[2] : "";
+  auto want = [&](const std::string& tag) { return tag.rfind(only, 0) == 0; };
+  if (want("sim_hysteresis")) compensation_figures(Physics::kHysteresis);
+  if (want("sim_all_effects")) compensation_figures(Physics::kAllEffects);
+  if (want("sim_play")) compensation_figures(Physics::kPlay);
+  if (want("sim_hysteresis_calibrated")) calibrated_figures(Physics::kHysteresis);
+  if (want("sim_all_effects_calibrated")) calibrated_figures(Physics::kAllEffects);
+  if (want("real_loop")) fit_figures(data);
   return 0;
 }

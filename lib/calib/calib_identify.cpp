@@ -1,4 +1,5 @@
-// calib_identify.cpp: creep from the holds → deconvolution → major loop → minor-loop law.
+// calib_identify.cpp: creep from the holds → deconvolution → major loop → minor-loop law →
+// the correction's error per open span.
 #include "calib/calib_identify.hpp"
 
 #include <algorithm>
@@ -106,10 +107,15 @@ Result<CalibIdentification> calib_identify(const CalibSequence& s, std::span<con
   if (stop()) return r.cancelled = true, r;
   // The law the data chooses (scaled p, congruent, table) from the decaying triangle and the
   // reversal curves, the recorded major cycles holding it to p = 1's near full range.
-  auto law = fit_minor_law(r.loop.params, minor_records(s, h.value()));
+  const std::vector<MinorRecord> records = minor_records(s, h.value());
+  auto law = fit_minor_law(r.loop.params, records);
   if (!law) return staged("minor", law.error());
   r.law = law.value();
   r.hce = r.law.chosen;
+  // (5) The error the chosen law leaves per unit of open span, for the compulsory correction.
+  auto corr = fit_error_per_open_span(r.loop.params, r.hce, records);
+  if (!corr) return staged("correction", corr.error());
+  r.correction = corr.value();
   r.predicted_residual_percent = predicted_residual(r);
   return r;
 }

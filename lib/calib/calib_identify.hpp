@@ -3,6 +3,7 @@
 
 #include <span>
 
+#include "calib/calib_correction.hpp"
 #include "calib/calib_sequence.hpp"
 #include "fit/creep_fit.hpp"
 #include "fit/fit.hpp"
@@ -29,6 +30,9 @@ struct CalibIdentification {
   MinorSplitFit minor{};  ///< the scaled law's p from the decaying triangle (creep removed)
   MinorLawFit law{};      ///< the minor-loop law the data chose (fit_minor_law)
   HceOptions hce;         ///< the HCE options of the chosen law (law.chosen)
+  /// correction.error_per_open_span of the chosen law (fit_error_per_open_span on the triangle
+  /// and the reversal curves, creep removed): CorrectionParams::error_per_open_span.
+  OpenSpanFit correction{};
   double mean_rel_percent = 0.0;  ///< ⟨δ⟩ (2020:90) of the loop fit
   /// The residual a compensation with this model is predicted to leave, RMS in % of the loop's
   /// range 2·by: √(σ_loop² + σ_creep² + (by/bx·σ_minor drive)²) of the three fits' residuals
@@ -43,7 +47,8 @@ struct CalibIdentification {
 /// creep law from the holds (fit_creep); (2) the whole sensor record deconvolved by it
 /// (deconvolve_creep, from rest at the first sample) so that the loop fits do not count the
 /// creep twice; (3) fit_loop on the recorded major cycles; (4) the minor-loop law on the
-/// decaying triangle. No I/O, no threads. Errors name the field ("sensor", "creep.…",
+/// decaying triangle and the reversal curves; (5) correction.error_per_open_span under that
+/// law from the same records. No I/O, no threads. Errors name the field ("sensor", "creep.…",
 /// "loop.…", "minor.…").
 Result<CalibIdentification> calib_identify(const CalibSequence& sequence,
                                            std::span<const double> sensor,

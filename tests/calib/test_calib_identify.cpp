@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "calib/calib_identify.hpp"
+#include "hce/correction.hpp"
 #include "hce/creep.hpp"
 #include "sim/piezo.hpp"
 
@@ -141,6 +142,18 @@ TEST(CalibIdentify, IdentifiedCreepCompensatesAStepBest) {
               ident, dflt, none);
   EXPECT_LT(ident, dflt);
   EXPECT_LT(ident, 0.5 * none);
+}
+
+// correction.error_per_open_span is identified from the triangle and the reversal curves under
+// the chosen law (fit_error_per_open_span), not left at the default.
+TEST(CalibIdentify, IdentifiesTheErrorPerOpenSpan) {
+  const auto& r = identified();
+  EXPECT_GT(r.id.correction.samples, 1000u);
+  EXPECT_GT(r.id.correction.error_per_open_span, 0.0);
+  EXPECT_LE(r.id.correction.error_per_open_span, CorrectionParams::kMaxErrorPerOpenSpan);
+  std::printf("error per open span %.5f (mean error %.3f nm over %zu samples)\n",
+              r.id.correction.error_per_open_span, r.id.correction.mean_error_nm,
+              r.id.correction.samples);
 }
 
 TEST(CalibIdentify, CancelledBetweenStages) {

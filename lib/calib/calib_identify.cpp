@@ -28,13 +28,14 @@ void gather(const CalibSequence& s, CalibSegmentKind k, std::span<const double> 
   }
 }
 
-// The records of the minor-loop law: every segment that starts at a saturation point, its
+// The records of the minor-loop law (the triangle, the reversal curves and the centred loops):
+// every segment that starts at a saturation point, its
 // drive as commanded and its displacement with creep removed; major cycles as near-full checks.
 std::vector<MinorRecord> minor_records(const CalibSequence& s, std::span<const double> h) {
   std::vector<MinorRecord> out;
   int near_full = 0;
   for (CalibSegmentKind k : {CalibSegmentKind::kMinorLoop, CalibSegmentKind::kReversalCurve,
-                             CalibSegmentKind::kMajorLoop}) {
+                             CalibSegmentKind::kCentredLoop, CalibSegmentKind::kMajorLoop}) {
     for (const auto& seg : s.of_kind(k)) {
       const bool full = k == CalibSegmentKind::kMajorLoop;
       if (seg.start_at == 0 || (full && near_full >= kMaxNearFullRecords)) continue;

@@ -26,6 +26,8 @@ const char* calib_segment_kind_name(CalibSegmentKind k) {
       return "reversal_curve";
     case CalibSegmentKind::kHold:
       return "hold";
+    case CalibSegmentKind::kCentredLoop:
+      return "centred_loop";
   }
   return "?";
 }
@@ -38,6 +40,29 @@ std::vector<CalibSegment> CalibSequence::of_kind(CalibSegmentKind k) const {
 }
 
 namespace {
+
+// The centred loops: amplitudes, then centres within the range with the largest amplitude.
+std::optional<ParamError> check_loops(const CalibSequenceOptions& o) {
+  double widest = 0.0;
+  for (std::size_t i = 0; i < o.loop_amplitudes.size(); ++i) {
+    const double a = o.loop_amplitudes[i];
+    if (!within(a, 0.01, 1.0)) {
+      return bad("options.loop_amplitudes[" + std::to_string(i) + "]", a, "0.01 … 1 (of max)");
+    }
+    widest = std::max(widest, a);
+  }
+  for (std::size_t i = 0; i < o.loop_centres.size(); ++i) {
+    const double c = o.loop_centres[i];
+    if (!(std::abs(c) + widest <= 1.0)) {
+      return bad("options.loop_centres[" + std::to_string(i) + "]", c,
+                 "|centre| + the largest loop amplitude ≤ 1 (of max)");
+    }
+  }
+  if (!(o.loop_cycles >= 1 && o.loop_cycles <= 20)) {
+    return bad("options.loop_cycles", o.loop_cycles, "1 … 20");
+  }
+  return std::nullopt;
+}
 
 std::optional<ParamError> check_input(const CalibLimits& l, const CalibSequenceOptions& o) {
   if (!within(l.max_volts, 1e-3, 1e4)) return bad("limits.max_volts", l.max_volts, "1e-3 … 1e4 V");
@@ -69,6 +94,7 @@ std::optional<ParamError> check_input(const CalibLimits& l, const CalibSequenceO
       return bad("options.reversal_points[" + std::to_string(i) + "]", r, "−1 < r < 1 (of max)");
     }
   }
+  if (auto e = check_loops(o)) return e;
   if (o.hold_levels.empty()) return bad("options.hold_levels", 0, "at least one level");
   for (std::size_t i = 0; i < o.hold_levels.size(); ++i) {
     if (!within(o.hold_levels[i], -1.0, 1.0)) {
@@ -85,7 +111,7 @@ std::optional<ParamError> check_input(const CalibLimits& l, const CalibSequenceO
 struct Builder {
   CalibSequence& s;
   double dv;  // the largest step a sample may make, V
-  int count[6] = {};
+  int count[7] = {};
 
   double last() const { return s.drive.empty() ? 0.0 : s.drive.back(); }
   void close(CalibSegmentKind k, std::size_t begin, int start_at = 0) {
@@ -154,6 +180,19 @@ Result<CalibSequence> calib_sequence(const CalibLimits& l, const CalibSequenceOp
       b.ramp(r * vmax, tri);
       b.ramp(side * vmax, tri);
       b.close(CalibSegmentKind::kReversalCurve, begin, static_cast<int>(side));
+    }
+  }
+  // Closed minor loops about each centre, each from the lower saturation point.
+  for (double c : o.loop_centres) {
+    for (double a : o.loop_amplitudes) {
+      b.move(-vmax);
+      begin = s.drive.size();
+      b.ramp((c + a) * vmax, tri);
+      for (int k = 0; k < o.loop_cycles; ++k) {
+        b.ramp((c - a) * vmax, tri);
+        b.ramp((c + a) * vmax, tri);
+      }
+      b.close(CalibSegmentKind::kCentredLoop, begin, -1);
     }
   }
   // Steps and holds, from a hold at 0 V.

@@ -17,9 +17,13 @@ enum class CalibSegmentKind : std::uint8_t {
   kMinorLoop,      ///< the decaying triangle from the lower saturation point (minor-loop law)
   kReversalCurve,  ///< a first-order reversal curve: saturation → reversal point → saturation
   kHold,           ///< a held drive after a step (fit_creep)
+  /// closed minor loops about a centre, from the lower saturation point up the ascending branch
+  /// and cycled, the way a window scan runs (minor-loop law)
+  kCentredLoop,
 };
 
-/// Name of a segment kind: "move", "settle", "major_loop", "minor_loop", "reversal_curve", "hold".
+/// Name of a segment kind: "move", "settle", "major_loop", "minor_loop", "reversal_curve", "hold",
+/// "centred_loop".
 const char* calib_segment_kind_name(CalibSegmentKind k);
 
 /// Samples [begin, end) of the sequence, what they are, and the n-th of their kind.
@@ -47,6 +51,10 @@ struct CalibSequenceOptions {
   int minor_turns = 6;        ///< turning points of the decaying triangle; 2 … 50
   double minor_decay = 0.75;  ///< ratio of successive amplitudes of the triangle; 0.1 … 0.95
   std::vector<double> reversal_points{0.5, 0.0, -0.5};  ///< FORC reversal points, each in (−1, 1)
+  /// Centres of the closed minor loops (kCentredLoop); |centre| + the largest amplitude ≤ 1.
+  std::vector<double> loop_centres{-0.5, 0.0, 0.5};
+  std::vector<double> loop_amplitudes{0.1, 0.25};  ///< their half-spans, each 0.01 … 1 (of max)
+  int loop_cycles = 2;                             ///< closed cycles of each; 1 … 20
   std::vector<double> hold_levels{0.6, -0.4, 0.2, -0.8, 0.4, 0.0};  ///< step targets, in [−1, 1]
   double hold_s = 3.0;  ///< length of each hold; 0.01 … 1e4 s
   double rest_s = 0.5;  ///< rest at the lower saturation point before the loop; 0 … 1e4 s
@@ -67,7 +75,9 @@ struct CalibSequence {
 /// The identification sequence within the limits: from start_volts a ramp to the lower
 /// saturation point and a rest there; the slow major loop (−max·cos, settle_cycles then
 /// recorded_cycles); the decaying triangle from the lower saturation point (turns at
-/// ±max·decay^k about 0); first-order reversal curves from both saturation points; a ramp to
+/// ±max·decay^k about 0); first-order reversal curves from both saturation points; for every
+/// centre and amplitude, from the lower saturation point up to centre + amplitude and
+/// loop_cycles cycles down to centre − amplitude and back (at the triangle's speed); a ramp to
 /// 0 V, a hold there and then steps to each hold level, each held hold_s. Every move between
 /// segments is a ramp at the slew limit; no sample changes by more than slew/rate or leaves
 /// ±max_volts. Errors name the field ("limits.max_volts", "options.hold_levels[2]", …).

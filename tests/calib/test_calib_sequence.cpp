@@ -59,6 +59,38 @@ TEST(CalibSequence, SegmentsCoverEverySampleInOrder) {
     EXPECT_DOUBLE_EQ(s->drive[seg.end - 1], seg.start_at * 300.0);
 }
 
+// Closed minor loops at several centres and amplitudes, each from the lower saturation point up
+// the ascending branch, then cycled between centre ± amplitude, the way a window scan runs.
+TEST(CalibSequence, CentredLoopsFromTheLowerSaturationPoint) {
+  const CalibSequenceOptions o;
+  auto s = calib_sequence({}, o);
+  ASSERT_TRUE(s.ok());
+  const auto loops = s->of_kind(CalibSegmentKind::kCentredLoop);
+  ASSERT_EQ(loops.size(), o.loop_centres.size() * o.loop_amplitudes.size());
+  std::size_t k = 0;
+  for (double c : o.loop_centres) {
+    for (double a : o.loop_amplitudes) {
+      const CalibSegment& seg = loops[k++];
+      EXPECT_EQ(seg.start_at, -1);
+      EXPECT_DOUBLE_EQ(s->drive[seg.begin - 1], -300.0);
+      double lo = 1e9, hi = -1e9;
+      int reversals = 0;
+      for (std::size_t i = seg.begin + 1; i + 1 < seg.end; ++i) {
+        const double d0 = s->drive[i] - s->drive[i - 1], d1 = s->drive[i + 1] - s->drive[i];
+        reversals += d0 * d1 < 0.0;
+        if (reversals > 0) lo = std::min(lo, s->drive[i]), hi = std::max(hi, s->drive[i]);
+      }
+      EXPECT_NEAR(hi, 300.0 * (c + a), 1e-9);
+      EXPECT_NEAR(lo, 300.0 * (c - a), 1e-9);
+      EXPECT_GE(reversals, 2 * o.loop_cycles - 1);
+    }
+  }
+  EXPECT_STREQ(calib_segment_kind_name(CalibSegmentKind::kCentredLoop), "centred_loop");
+  EXPECT_EQ(calib_sequence({}, {.loop_centres = {0.9}}).error().field, "options.loop_centres[0]");
+  EXPECT_EQ(calib_sequence({}, {.loop_amplitudes = {0.0}}).error().field,
+            "options.loop_amplitudes[0]");
+}
+
 TEST(CalibSequence, RejectsBadLimitsAndOptionsByName) {
   EXPECT_EQ(calib_sequence({.max_volts = 0.0}).error().field, "limits.max_volts");
   EXPECT_EQ(calib_sequence({.slew_v_per_s = NAN}).error().field, "limits.slew_v_per_s");

@@ -22,6 +22,7 @@
 #include "fit/fit.hpp"
 #include "fit/minor_split.hpp"
 #include "hce/axis.hpp"
+#include "hce/correction.hpp"
 #include "hce/creep.hpp"
 #include "scan/raster.hpp"
 #include "scan/window.hpp"
@@ -124,6 +125,8 @@ struct Identified {
   HceOptions hce;
   double x_scale = 1.0, y_scale = 1.0;
   std::optional<CreepParams> creep;
+  double error_per_open_span = 0.0;  // calibrate(): correction.error_per_open_span
+  double predicted_percent = 0.0;    // calibrate(): the predicted residual
 };
 
 // The identification from sensor records only: today fit_loop + fit_minor_split_exponent and
@@ -173,6 +176,8 @@ Identified calibrate(SimPiezo sim) {
   id.hce = c.hce;
   id.creep = c.creep.params;
   id.creep->sample_rate_hz = kRate;
+  id.error_per_open_span = c.correction.error_per_open_span;
+  id.predicted_percent = c.predicted_residual_percent;
   return id;
 }
 
@@ -190,9 +195,12 @@ class AxisDrive {
   double lo_V() const { return id_.x_scale * hce_.inverse().saturation_drive(-1); }
   double hi_nm() const { return id_.y_scale * hce_.y_max(); }
   double hi_V() const { return id_.x_scale * hce_.inverse().saturation_drive(1); }
-  void reset_memory() { hce_.reset(-1); }  // at the lower saturation point
-  void reset_creep() {
-    if (creep_) creep_->reset(0.0);
+  HceAxis& hce() { return hce_; }
+  void reset_creep(double h) {
+    if (creep_) creep_->reset(h);
+  }
+  double h_of_linear(double volts) const {  // the displacement the linear gain gives a drive
+    return lo_nm() + (volts - lo_V()) * (hi_nm() - lo_nm()) / (hi_V() - lo_V());
   }
   void creep_step(double y_nm) {
     if (creep_) creep_->step(y_nm);
@@ -275,23 +283,34 @@ Raster bench_raster() {
               "raster");
 }
 
-// Compulsory correction: both axes to their lower saturation point, held, memory re-initialized
-// there (the creep model fed with the displacement the move causes, so its creep is pending);
-// then an approach along the ascending branches to the first sample of the frame.
+// The engine's default approach speed (daemon/engine/settings.hpp limits.centre_slew_nm_s).
+constexpr double kCentreSlewNmS = 1e4;
+
+// The scan's start as spmscand renders it (daemon/engine/renderer.cpp): the creep model at rest
+// where the park drive (0 V) puts the axis; the compulsory correction (lib/hce/correction, the
+// engine's default slew and settle) ramps both axes to the lower saturation drive, the creep
+// model following the displacement in proportion to the drive's progress, holds and resets the
+// memory there; then the approach, straight in target space at the centre slew rate, through
+// the creep inverse and the HCE to the frame's first sample.
 void correct_and_approach(SimPiezo& px, SimPiezo& py, AxisDrive& dx, AxisDrive& dy,
                           const AxisNm& first, const std::function<void(double, double)>& drive) {
-  dx.reset_creep();
-  dy.reset_creep();
-  for (int i = 0; i < static_cast<int>(0.5 * kRate); ++i) {
-    const double k = std::min(1.0, i / (0.2 * kRate));
-    px.step(k * dx.lo_V());
-    py.step(k * dy.lo_V());
-    dx.creep_step(k * dx.lo_nm());
-    dy.creep_step(k * dy.lo_nm());
+  const CorrectionParams cp{.sample_rate_hz = kRate};
+  CompulsoryCorrection cx = must(CompulsoryCorrection::make(cp), "correction");
+  CompulsoryCorrection cy = cx;
+  const double hx0 = dx.h_of_linear(0.0), hy0 = dy.h_of_linear(0.0);
+  dx.reset_creep(hx0);
+  dy.reset_creep(hy0);
+  cx.start(dx.hce(), 0.0, -1.0);
+  cy.start(dy.hce(), 0.0, -1.0);
+  while (!cx.done() || !cy.done()) {
+    const double vx = cx.next(dx.hce()), vy = cy.next(dy.hce());
+    px.step(vx);
+    py.step(vy);
+    dx.creep_step(hx0 + (vx / dx.lo_V()) * (dx.lo_nm() - hx0));
+    dy.creep_step(hy0 + (vy / dy.lo_V()) * (dy.lo_nm() - hy0));
   }
-  dx.reset_memory();  // creep keeps what the move started
-  dy.reset_memory();
-  const int approach = static_cast<int>(0.5 * kRate);
+  const double dist = std::max(std::abs(first.x - dx.lo_nm()), std::abs(first.y - dy.lo_nm()));
+  const int approach = std::max(1, static_cast<int>(std::ceil(dist / kCentreSlewNmS * kRate)));
   for (int i = 1; i <= approach; ++i) {
     const double k = static_cast<double>(i) / approach;
     drive(dx.lo_nm() + k * (first.x - dx.lo_nm()), dy.lo_nm() + k * (first.y - dy.lo_nm()));
@@ -388,43 +407,45 @@ void identification_figures(const std::string& tag, const Identified& ix, const 
   }
 }
 
-// The same cases with every parameter from the calibration run (calibrate()): creep law,
-// deconvolved loop and the minor-loop law the data chose, per axis.
-void calibrated_figures(Physics physics) {
-  const std::string tag =
-      physics == Physics::kHysteresis ? "sim_hysteresis_calibrated" : "sim_all_effects_calibrated";
+// The cases with every parameter from the calibration run (calibrate()): creep law, deconvolved
+// loop and the minor-loop law the data chose, per axis — #12's Targets under `tag`.
+void calibrated_figures(Physics physics, const std::string& tag) {
   auto sim = [&](int axis, std::uint64_t seed) {
     return must(SimPiezo::make(sim_config(physics, axis, seed)), "sim");
   };
   Identified ix = calibrate(sim(0, 1)), iy = calibrate(sim(1, 2));
-  if (physics == Physics::kHysteresis) ix.creep = iy.creep = std::nullopt;
+  if (physics != Physics::kAllEffects) ix.creep = iy.creep = std::nullopt;  // none to compensate
   const nlohmann::json model = {{"minor_law_x", static_cast<int>(ix.hce.minor_loops)},
                                 {"minor_p_x", ix.hce.minor_split_exponent},
                                 {"creep_gamma_x", ix.creep ? ix.creep->gamma_per_decade : 0.0},
                                 {"loop_mean_rel_error_x", ix.fit.errors.mean_rel_percent}};
+  report(tag + "_calibration_error_per_open_span", ix.error_per_open_span, "nm/nm",
+         iy.error_per_open_span, "same, y axis (CorrectionParams default 0.01)");
+  report(tag + "_calibration_predicted_residual", ix.predicted_percent, "% of 2·by",
+         iy.predicted_percent, "same, y axis", model);
   const std::string linear = "uncompensated (linear drive through the saturation points)";
   for (const Case& c : kCases) {
+    if (physics == Physics::kPlay && std::string(c.name) == "full_range") continue;
     const auto comp = scan(c.w, physics, ix, iy, true, -1.0, kFrames);
     const auto lin = scan(c.w, physics, ix, iy, false, 1.0, kFrames);
     const int last = kFrames - 1;
     const std::string name = tag + "_" + c.name;
-    nlohmann::json extra = model;
-    extra["parts"] = parts(comp[1], comp[last]);
-    extra["parts_frame10"] = parts(comp[last], comp[last]);
     report(name + "_residual_rms", comp[1].rms_percent, "% of span", lin[1].rms_percent, linear,
-           extra);
+           {{"parts", parts(comp[1], comp[last])}});
     report(name + "_residual_max", comp[1].max_percent, "% of span", lin[1].max_percent, linear);
     report(name + "_frame10_residual_rms", comp[last].rms_percent, "% of span",
-           lin[last].rms_percent, linear);
+           lin[last].rms_percent, linear, {{"parts", parts(comp[last], comp[last])}});
     report(name + "_frame10_residual_max", comp[last].max_percent, "% of span",
            lin[last].max_percent, linear);
   }
 }
 
 void compensation_figures(Physics physics) {
+  // All effects through the 1 Hz loop fit and the default creep law (before the calibration
+  // run): what calibrating buys. The Targets' names are calibrated_figures'.
   const std::string tag = physics == Physics::kHysteresis   ? "sim_hysteresis"
-                          : physics == Physics::kAllEffects ? "sim_all_effects"
-                                                            : "sim_play";
+                          : physics == Physics::kAllEffects ? "sim_all_effects_uncalibrated"
+                                                            : "sim_play_fitted_family";
   const IdentifyOptions o{.backlash = physics == Physics::kPlay,
                           .creep = physics == Physics::kAllEffects};
   auto sim = [&](int axis, std::uint64_t seed) {
@@ -543,10 +564,12 @@ int main(int argc, char** argv) {
   const std::string only = argc > 2 ? argv[2] : "";
   auto want = [&](const std::string& tag) { return tag.rfind(only, 0) == 0; };
   if (want("sim_hysteresis")) compensation_figures(Physics::kHysteresis);
-  if (want("sim_all_effects")) compensation_figures(Physics::kAllEffects);
-  if (want("sim_play")) compensation_figures(Physics::kPlay);
-  if (want("sim_hysteresis_calibrated")) calibrated_figures(Physics::kHysteresis);
-  if (want("sim_all_effects_calibrated")) calibrated_figures(Physics::kAllEffects);
+  if (want("sim_hysteresis_calibrated"))
+    calibrated_figures(Physics::kHysteresis, "sim_hysteresis_calibrated");
+  if (want("sim_all_effects")) calibrated_figures(Physics::kAllEffects, "sim_all_effects");
+  if (want("sim_all_effects_uncalibrated")) compensation_figures(Physics::kAllEffects);
+  if (want("sim_play")) calibrated_figures(Physics::kPlay, "sim_play");
+  if (want("sim_play_fitted_family")) compensation_figures(Physics::kPlay);
   if (want("real_loop")) fit_figures(data);
   return 0;
 }

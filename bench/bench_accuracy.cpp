@@ -22,6 +22,7 @@
 #include "fit/fit.hpp"
 #include "fit/minor_split.hpp"
 #include "hce/axis.hpp"
+#include "hce/correction.hpp"
 #include "hce/creep.hpp"
 #include "scan/raster.hpp"
 #include "scan/window.hpp"
@@ -124,6 +125,8 @@ struct Identified {
   HceOptions hce;
   double x_scale = 1.0, y_scale = 1.0;
   std::optional<CreepParams> creep;
+  double error_per_open_span = 0.0;  // calibrate(): correction.error_per_open_span
+  double predicted_percent = 0.0;    // calibrate(): the predicted residual
 };
 
 // The identification from sensor records only: today fit_loop + fit_minor_split_exponent and
@@ -161,6 +164,7 @@ Identified calibrate(SimPiezo sim) {
   const CalibSequence seq = must(calib_sequence({.sample_rate_hz = kRate}), "calibration sequence");
   std::vector<double> sensor;
   sensor.reserve(seq.drive.size());
+  sim.reset_at(seq.drive[0]);  // at rest where the drive starts, as the sim driver opens
   for (double v : seq.drive) {
     sim.step(v);
     sensor.push_back(sim.sensor());
@@ -172,6 +176,8 @@ Identified calibrate(SimPiezo sim) {
   id.hce = c.hce;
   id.creep = c.creep.params;
   id.creep->sample_rate_hz = kRate;
+  id.error_per_open_span = c.correction.error_per_open_span;
+  id.predicted_percent = c.predicted_residual_percent;
   return id;
 }
 
@@ -189,9 +195,12 @@ class AxisDrive {
   double lo_V() const { return id_.x_scale * hce_.inverse().saturation_drive(-1); }
   double hi_nm() const { return id_.y_scale * hce_.y_max(); }
   double hi_V() const { return id_.x_scale * hce_.inverse().saturation_drive(1); }
-  void reset_memory() { hce_.reset(-1); }  // at the lower saturation point
-  void reset_creep() {
-    if (creep_) creep_->reset(0.0);
+  HceAxis& hce() { return hce_; }
+  void reset_creep(double h) {
+    if (creep_) creep_->reset(h);
+  }
+  double h_of_linear(double volts) const {  // the displacement the linear gain gives a drive
+    return lo_nm() + (volts - lo_V()) * (hi_nm() - lo_nm()) / (hi_V() - lo_V());
   }
   void creep_step(double y_nm) {
     if (creep_) creep_->step(y_nm);
@@ -210,9 +219,59 @@ class AxisDrive {
   std::optional<CreepModel> creep_;
 };
 
+// true − intended over a frame's image samples, and what it is made of: a constant offset, a
+// gain (e per axis regressed on the target about the window's centre) and the rest (the shape:
+// minor loops, creep within the frame, noise).
 struct Residual {
   double rms_percent = 0, max_percent = 0;
   double mean_x_nm = 0, mean_y_nm = 0;  // the constant part of true − intended over the frame
+  double gain_x = 0, gain_y = 0;        // d(error)/d(target) per axis, fraction
+  double shape_rms_percent = 0;         // RMS left after removing the offset and the gain
+};
+
+// Accumulates the errors of a frame for Residual.
+class ResidualSum {
+ public:
+  void add(double tx, double ty, double ex, double ey) {
+    axis_[0].add(tx, ex);
+    axis_[1].add(ty, ey);
+    sum2_ += ex * ex + ey * ey;
+    worst_ = std::max(worst_, std::sqrt(ex * ex + ey * ey));
+  }
+  Residual result(double size_nm) const {
+    const double n = axis_[0].n;
+    Residual r{100.0 * std::sqrt(sum2_ / n) / size_nm,
+               100.0 * worst_ / size_nm,
+               axis_[0].mean_e(),
+               axis_[1].mean_e(),
+               axis_[0].gain(),
+               axis_[1].gain()};
+    r.shape_rms_percent = 100.0 * std::sqrt((axis_[0].rest2() + axis_[1].rest2()) / n) / size_nm;
+    return r;
+  }
+
+ private:
+  struct Axis {  // least squares e = mean + gain·(t − mean t)
+    double n = 0, st = 0, se = 0, stt = 0, ste = 0, see = 0;
+    void add(double t, double e) {
+      n += 1;
+      st += t;
+      se += e;
+      stt += t * t;
+      ste += t * e;
+      see += e * e;
+    }
+    double mean_e() const { return se / n; }
+    double var_t() const { return stt - st * st / n; }
+    double cov() const { return ste - st * se / n; }
+    double gain() const { return var_t() > 0 ? cov() / var_t() : 0.0; }
+    double rest2() const {  // Σ (e − fit)²
+      const double vee = see - se * se / n;
+      return std::max(0.0, vee - (var_t() > 0 ? cov() * cov() / var_t() : 0.0));
+    }
+  };
+  Axis axis_[2];
+  double sum2_ = 0, worst_ = 0;
 };
 
 Raster bench_raster() {
@@ -224,23 +283,34 @@ Raster bench_raster() {
               "raster");
 }
 
-// Compulsory correction: both axes to their lower saturation point, held, memory re-initialized
-// there (the creep model fed with the displacement the move causes, so its creep is pending);
-// then an approach along the ascending branches to the first sample of the frame.
+// The engine's default approach speed (daemon/engine/settings.hpp limits.centre_slew_nm_s).
+constexpr double kCentreSlewNmS = 1e4;
+
+// The scan's start as spmscand renders it (daemon/engine/renderer.cpp): the creep model at rest
+// where the park drive (0 V) puts the axis; the compulsory correction (lib/hce/correction, the
+// engine's default slew and settle) ramps both axes to the lower saturation drive, the creep
+// model following the displacement in proportion to the drive's progress, holds and resets the
+// memory there; then the approach, straight in target space at the centre slew rate, through
+// the creep inverse and the HCE to the frame's first sample.
 void correct_and_approach(SimPiezo& px, SimPiezo& py, AxisDrive& dx, AxisDrive& dy,
                           const AxisNm& first, const std::function<void(double, double)>& drive) {
-  dx.reset_creep();
-  dy.reset_creep();
-  for (int i = 0; i < static_cast<int>(0.5 * kRate); ++i) {
-    const double k = std::min(1.0, i / (0.2 * kRate));
-    px.step(k * dx.lo_V());
-    py.step(k * dy.lo_V());
-    dx.creep_step(k * dx.lo_nm());
-    dy.creep_step(k * dy.lo_nm());
+  const CorrectionParams cp{.sample_rate_hz = kRate};
+  CompulsoryCorrection cx = must(CompulsoryCorrection::make(cp), "correction");
+  CompulsoryCorrection cy = cx;
+  const double hx0 = dx.h_of_linear(0.0), hy0 = dy.h_of_linear(0.0);
+  dx.reset_creep(hx0);
+  dy.reset_creep(hy0);
+  cx.start(dx.hce(), 0.0, -1.0);
+  cy.start(dy.hce(), 0.0, -1.0);
+  while (!cx.done() || !cy.done()) {
+    const double vx = cx.next(dx.hce()), vy = cy.next(dy.hce());
+    px.step(vx);
+    py.step(vy);
+    dx.creep_step(hx0 + (vx / dx.lo_V()) * (dx.lo_nm() - hx0));
+    dy.creep_step(hy0 + (vy / dy.lo_V()) * (dy.lo_nm() - hy0));
   }
-  dx.reset_memory();  // creep keeps what the move started
-  dy.reset_memory();
-  const int approach = static_cast<int>(0.5 * kRate);
+  const double dist = std::max(std::abs(first.x - dx.lo_nm()), std::abs(first.y - dy.lo_nm()));
+  const int approach = std::max(1, static_cast<int>(std::ceil(dist / kCentreSlewNmS * kRate)));
   for (int i = 1; i <= approach; ++i) {
     const double k = static_cast<double>(i) / approach;
     drive(dx.lo_nm() + k * (first.x - dx.lo_nm()), dy.lo_nm() + k * (first.y - dy.lo_nm()));
@@ -277,25 +347,17 @@ std::vector<Residual> scan(const WindowConfig& wc, Physics physics, const Identi
   std::vector<RasterTag> tag(frame);
   std::vector<Residual> out;
   for (int f = 0; f < frames; ++f) {
-    double sum2 = 0, worst = 0, sx = 0, sy = 0;
-    std::size_t count = 0;
+    ResidualSum sum;
     raster.fill(st, u, v, tag);
     for (std::size_t i = 0; i < frame; ++i) {
       const AxisNm target = win.at(u[i], v[i]);
       drive(target.x, target.y);
       if (tag[i].flags & RasterFlag::kImage) {
-        const double ex = px.true_displacement() - target.x;
-        const double ey = py.true_displacement() - target.y;
-        sum2 += ex * ex + ey * ey;
-        sx += ex;
-        sy += ey;
-        worst = std::max(worst, std::sqrt(ex * ex + ey * ey));
-        ++count;
+        sum.add(target.x, target.y, px.true_displacement() - target.x,
+                py.true_displacement() - target.y);
       }
     }
-    const double n = static_cast<double>(count);
-    out.push_back(
-        {100.0 * std::sqrt(sum2 / n) / wc.size_x_nm, 100.0 * worst / wc.size_x_nm, sx / n, sy / n});
+    out.push_back(sum.result(wc.size_x_nm));
   }
   return out;
 }
@@ -318,6 +380,15 @@ const Case kCases[] = {
 };
 constexpr int kFrames = 10;
 
+// What a residual is made of (Residual), and how its offset grew from frame 2 to `last`.
+nlohmann::json parts(const Residual& r, const Residual& last) {
+  return {{"offset_xy_nm", {r.mean_x_nm, r.mean_y_nm}},
+          {"gain_xy", {r.gain_x, r.gain_y}},
+          {"shape_rms", r.shape_rms_percent},
+          {"offset_growth_to_frame10_xy_nm",
+           {last.mean_x_nm - r.mean_x_nm, last.mean_y_nm - r.mean_y_nm}}};
+}
+
 void identification_figures(const std::string& tag, const Identified& ix, const Identified& iy,
                             double p) {
   nlohmann::json params = nlohmann::json::object();
@@ -336,42 +407,45 @@ void identification_figures(const std::string& tag, const Identified& ix, const 
   }
 }
 
-// The same cases with every parameter from the calibration run (calibrate()): creep law,
-// deconvolved loop and the minor-loop law the data chose, per axis.
-void calibrated_figures(Physics physics) {
-  const std::string tag =
-      physics == Physics::kHysteresis ? "sim_hysteresis_calibrated" : "sim_all_effects_calibrated";
+// The cases with every parameter from the calibration run (calibrate()): creep law, deconvolved
+// loop and the minor-loop law the data chose, per axis — #12's Targets under `tag`.
+void calibrated_figures(Physics physics, const std::string& tag) {
   auto sim = [&](int axis, std::uint64_t seed) {
     return must(SimPiezo::make(sim_config(physics, axis, seed)), "sim");
   };
   Identified ix = calibrate(sim(0, 1)), iy = calibrate(sim(1, 2));
-  if (physics == Physics::kHysteresis) ix.creep = iy.creep = std::nullopt;
+  if (physics != Physics::kAllEffects) ix.creep = iy.creep = std::nullopt;  // none to compensate
   const nlohmann::json model = {{"minor_law_x", static_cast<int>(ix.hce.minor_loops)},
                                 {"minor_p_x", ix.hce.minor_split_exponent},
                                 {"creep_gamma_x", ix.creep ? ix.creep->gamma_per_decade : 0.0},
                                 {"loop_mean_rel_error_x", ix.fit.errors.mean_rel_percent}};
+  report(tag + "_calibration_error_per_open_span", ix.error_per_open_span, "nm/nm",
+         iy.error_per_open_span, "same, y axis (CorrectionParams default 0.01)");
+  report(tag + "_calibration_predicted_residual", ix.predicted_percent, "% of 2·by",
+         iy.predicted_percent, "same, y axis", model);
   const std::string linear = "uncompensated (linear drive through the saturation points)";
   for (const Case& c : kCases) {
+    if (physics == Physics::kPlay && std::string(c.name) == "full_range") continue;
     const auto comp = scan(c.w, physics, ix, iy, true, -1.0, kFrames);
     const auto lin = scan(c.w, physics, ix, iy, false, 1.0, kFrames);
-    const std::string name = tag + "_" + c.name;
     const int last = kFrames - 1;
-    nlohmann::json extra = model;
-    extra["mean_error_xy_nm"] = {comp[1].mean_x_nm, comp[1].mean_y_nm};
+    const std::string name = tag + "_" + c.name;
     report(name + "_residual_rms", comp[1].rms_percent, "% of span", lin[1].rms_percent, linear,
-           extra);
+           {{"parts", parts(comp[1], comp[last])}});
     report(name + "_residual_max", comp[1].max_percent, "% of span", lin[1].max_percent, linear);
     report(name + "_frame10_residual_rms", comp[last].rms_percent, "% of span",
-           lin[last].rms_percent, linear);
+           lin[last].rms_percent, linear, {{"parts", parts(comp[last], comp[last])}});
     report(name + "_frame10_residual_max", comp[last].max_percent, "% of span",
            lin[last].max_percent, linear);
   }
 }
 
 void compensation_figures(Physics physics) {
+  // All effects through the 1 Hz loop fit and the default creep law (before the calibration
+  // run): what calibrating buys. The Targets' names are calibrated_figures'.
   const std::string tag = physics == Physics::kHysteresis   ? "sim_hysteresis"
-                          : physics == Physics::kAllEffects ? "sim_all_effects"
-                                                            : "sim_play";
+                          : physics == Physics::kAllEffects ? "sim_all_effects_uncalibrated"
+                                                            : "sim_play_fitted_family";
   const IdentifyOptions o{.backlash = physics == Physics::kPlay,
                           .creep = physics == Physics::kAllEffects};
   auto sim = [&](int axis, std::uint64_t seed) {
@@ -486,11 +560,16 @@ void fit_figures(const std::string& path) {
 int main(int argc, char** argv) {
   std::string data = "../shared/data/piezo-150V-1Hz.csv";
   if (argc > 1) data = argv[1];
-  compensation_figures(Physics::kHysteresis);
-  compensation_figures(Physics::kAllEffects);
-  compensation_figures(Physics::kPlay);
-  calibrated_figures(Physics::kHysteresis);
-  calibrated_figures(Physics::kAllEffects);
-  fit_figures(data);
+  // An optional second argument runs only the groups whose tag starts with it.
+  const std::string only = argc > 2 ? argv[2] : "";
+  auto want = [&](const std::string& tag) { return tag.rfind(only, 0) == 0; };
+  if (want("sim_hysteresis")) compensation_figures(Physics::kHysteresis);
+  if (want("sim_hysteresis_calibrated"))
+    calibrated_figures(Physics::kHysteresis, "sim_hysteresis_calibrated");
+  if (want("sim_all_effects")) calibrated_figures(Physics::kAllEffects, "sim_all_effects");
+  if (want("sim_all_effects_uncalibrated")) compensation_figures(Physics::kAllEffects);
+  if (want("sim_play")) calibrated_figures(Physics::kPlay, "sim_play");
+  if (want("sim_play_fitted_family")) compensation_figures(Physics::kPlay);
+  if (want("real_loop")) fit_figures(data);
   return 0;
 }

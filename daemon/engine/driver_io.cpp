@@ -8,7 +8,12 @@ namespace spmscan::engine {
 DriverIo::DriverIo(const DriverInfo& info, std::size_t rows)
     : inputs_(std::min<std::size_t>(info.inputs.size(), kMaxInputs)),
       sample_(inputs_ > 0 ? std::max<std::size_t>(rows, 1) : 0),
-      values_(sample_.size() * inputs_) {}
+      values_(sample_.size() * inputs_) {
+  if (info.has_position_sensor) {
+    sensor_x_ = info.sensor_input_x;
+    sensor_y_ = info.sensor_input_y;
+  }
+}
 
 void DriverIo::poll(Driver& d, Renderer& r, Status& st) noexcept {
   DriverFault f;
@@ -34,6 +39,8 @@ void DriverIo::poll(Driver& d, Renderer& r, Status& st) noexcept {
       st.input_rows += n;
       st.input_sample = sample_[n - 1];
       std::copy_n(values_.begin() + (n - 1) * inputs_, inputs_, st.inputs.begin());
+      r.sensor_rows({sample_.data(), n}, {values_.data(), n * inputs_}, inputs_, sensor_x_,
+                    sensor_y_);
     }
   }
   st.has_position_sensor = d.sensor_position(&st.sensor_x_nm, &st.sensor_y_nm);

@@ -31,6 +31,7 @@ class DriverIo {
 
  private:
   std::size_t inputs_;
+  int sensor_x_ = -1, sensor_y_ = -1;  // the position sensor's input columns (−1: none)
   std::vector<std::uint64_t> sample_;
   std::vector<double> values_;
   ChannelMask unreachable_ = 0;

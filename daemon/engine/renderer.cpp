@@ -57,6 +57,7 @@ Renderer::Renderer(const EngineSetup& setup, const Snapshot& initial, std::size_
   }
   thermal_.take(initial.thermal);
   thermal_cfg_ = initial.settings.thermal;
+  sensor_drift_.take(initial.settings.drift_sensor);
   blend_ = initial.settings.hce_enabled ? 1.0 : 0.0;
   drift_generation_ = initial.drift_generation;
   publish_status();
@@ -77,6 +78,7 @@ void Renderer::use(const Snapshot& s) {
     thermal_.take(s.thermal);
     thermal_cfg_ = s.settings.thermal;
   }
+  sensor_drift_.take(s.settings.drift_sensor);
   if (s.drift_generation != drift_generation_) {  // new drift settings: their clock restarts
     drift_generation_ = s.drift_generation;
     drift_epoch_ = sample_;
@@ -159,6 +161,7 @@ bool Renderer::command(const Command& c) {
     case K::kStart:
       if (state_ != State::kIdle && state_ != State::kPaused) return false;
       traj_ = snap_->trajectory;
+      sensor_drift_.scan_start();
       status_.frame = 0;
       move_pending_ = false;
       start_correction();
@@ -232,6 +235,7 @@ void Renderer::frame_end(std::uint64_t next_sample) {
 }
 
 void Renderer::start_approach() {
+  sensor_drift_.approached();
   approach_from_ = {hce_[0].y_min(), hce_[1].y_min()};
   double u0 = 0, v0 = 0;
   traj_.start_point(&u0, &v0);
@@ -297,7 +301,11 @@ void Renderer::update_window(double dt) {
   off_prev_ = off_;
   win_moving_ = false;
   const AxisNm user = s.drift.at(static_cast<double>(sample_ - drift_epoch_) / fs_);
-  DriftStatus ds = s.drift_limiter.apply({user, thermal_.offset(), {}});
+  const double t = static_cast<double>(sample_) / fs_;
+  DriftStatus ds = s.drift_limiter.apply({user, thermal_.offset(), {}, sensor_drift_.offset(t)});
+  const SensorDriftState& se = sensor_drift_.estimate();
+  ds.sensor = {sensor_drift_.on(), se.velocity_nm_s, se.frames, se.rejected};
+  drift_user_ = user;
   if (state_ == State::kPaused) {  // holding: nothing moves until resume
     ds.applied = off_;
     status_.drift = ds;
@@ -309,6 +317,7 @@ void Renderer::update_window(double dt) {
     if (!same_window(wcfg_, want)) {
       wcfg_ = want;
       win_ = s.window;
+      sensor_drift_.geometry_changed();
     }
     status_.drift = ds;
     return;
@@ -333,6 +342,7 @@ void Renderer::update_window(double dt) {
   auto made = Window::make(w);
   if (!made) return;
   wcfg_ = w;
+  sensor_drift_.geometry_changed();
   win_ = same_window(w, want) ? s.window : made.value();
   win_moving_ = true;
 }
@@ -496,6 +506,11 @@ std::size_t Renderer::render_state(State rendering, std::size_t n, double* hce_c
       thermal_.scan_block({std::span<const double>{volts_[0].data(), n}, {volts_[1].data(), n}},
                           {std::span<const double>{hin_[0], n}, {hin_[1], n}}, {tags_.data(), n},
                           fs_ / static_cast<double>(traj_.frame_samples()));
+      // The targets carry the mean of this block's offsets; less the user's, it corrects.
+      sensor_drift_.scan_block(sample_, {tx_.data(), n}, {ty_.data(), n},
+                               {0.5 * (off_prev_.x + off_.x) - drift_user_.x,
+                                0.5 * (off_prev_.y + off_.y) - drift_user_.y},
+                               {tags_.data(), n}, fs_);
       break;
     case State::kMoving:
       render_move(n);

@@ -10,6 +10,7 @@
 
 #include "drivers/driver.hpp"
 #include "engine/creep_stage.hpp"
+#include "engine/sensor_drift.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
 #include "engine/thermal_stage.hpp"
@@ -53,6 +54,13 @@ class Renderer {
   /// the output clock (the slew stage keeps the drive from jumping); `fault_samples` or more
   /// while the outputs move latch kUnderrun.
   void output_lost(std::uint64_t samples, std::uint64_t fault_samples);
+
+  /// The driver's input rows of the last poll (DriverIo): the position sensor's columns
+  /// `col_x`, `col_y` (−1 without a sensor) feed the drift estimate between frames.
+  void sensor_rows(std::span<const std::uint64_t> sample, std::span<const double> values,
+                   std::size_t inputs, int col_x, int col_y) {
+    sensor_drift_.sensor_rows(sample, values, inputs, col_x, col_y);
+  }
 
   /// Renders up to `n` samples (at most the capacity) and points `block` at them.
   std::size_t render(std::size_t n, OutputBlock* block);
@@ -116,6 +124,8 @@ class Renderer {
   std::array<CompulsoryCorrection, 2> corr_;
   ThermalStage thermal_;                // self-heating from the drive → DriftComponents::thermal
   ThermalConfig thermal_cfg_{};         // the configuration thermal_ was taken with
+  SensorDriftStage sensor_drift_;       // drift seen by the sensor → DriftComponents::sensor
+  AxisNm drift_user_{};                 // the user component of the last update_window
   std::array<const double*, 2> hin_{};  // the HCE's input of the last drive block, per axis
   std::array<CreepStage, 2> creep_;     // X, Y creep feed-forward, stepped every sample
   std::array<double, 2> corr_x0_{}, corr_xsat_{}, corr_h0_{};  // correction: drive from, to; h from

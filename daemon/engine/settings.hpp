@@ -11,6 +11,7 @@
 #include "hce/correction.hpp"
 #include "model/loop_params.hpp"
 #include "scan/drift.hpp"
+#include "scan/sensor_drift.hpp"
 #include "scan/thermal.hpp"
 #include "scan/trajectory.hpp"
 #include "scan/window.hpp"
@@ -104,10 +105,12 @@ struct Settings {
   /// correction.max_error_nm: a correction between frames when the estimated error of the open
   /// minor loops (correction_error_estimate) of either axis exceeds it at a frame's end; 0 = off.
   double correction_max_error_nm = 0.0;
+  /// drift.sensor: the position sensor's drift estimate between frames (scan/sensor_drift.hpp).
+  SensorDriftConfig drift_sensor{};
   /// The self-heating estimate (1995:28, 1995:46) fed from the engine's drive; off while
   /// joule_per_v_nm = 0 on both axes.
   ThermalConfig thermal{};
-  double z_volts_per_nm = 1.0;      ///< Z drive per nm of the plane term (−1000 … 1000)
+  double z_volts_per_nm = 1.0;  ///< Z drive per nm of the plane term (−1000 … 1000)
   static constexpr double kMaxZVoltsPerNm = 1e3;  ///< |z_volts_per_nm| at most
   std::string profile = "default";                ///< name of the model profile in use
 };

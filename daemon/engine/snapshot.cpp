@@ -128,6 +128,7 @@ Result<Snapshot> make_snapshot(const Settings& in, const EngineSetup& setup, con
 
   auto drift = UserDrift::make(s.drift);
   if (!drift) return under("drift", drift.error());
+  if (auto sd = sensor_drift_check(s.drift_sensor); !sd) return under("drift.sensor", sd.error());
   if (auto r = check_limits(s.limits, hard); !r) return r.error();
   auto corr = CompulsoryCorrection::make(s.correction);
   if (!corr) return under("correction", corr.error());

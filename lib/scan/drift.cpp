@@ -134,7 +134,7 @@ Result<DriftLimiter> DriftLimiter::make(const DriftLimitsConfig& c, const AxisBo
 DriftStatus DriftLimiter::apply(const DriftComponents& c) const {
   DriftStatus s;
   s.components = c;
-  s.requested = sum(sum(c.user, c.thermal), c.image);
+  s.requested = sum(sum(sum(c.user, c.thermal), c.image), c.sensor);
   s.applied.x = saturate(s.requested.x, lo_.x, hi_.x, &s.saturated_x);
   s.applied.y = saturate(s.requested.y, lo_.y, hi_.y, &s.saturated_y);
   return s;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "model/result.hpp"
@@ -52,12 +53,22 @@ struct DriftComponents {
   AxisNm user{};     ///< owner: the user's drift settings, UserDrift::at(t)
   AxisNm thermal{};  ///< owner: the self-heating estimate, ThermalModel::offset()
   AxisNm image{};    ///< owner: image-based drift estimation (a later issue); zero until then
+  AxisNm sensor{};   ///< owner: the position sensor's estimate between frames (sensor_drift.hpp)
+};
+
+/// The sensor's drift estimate as it stands, for status.
+struct SensorDriftReport {
+  bool on = false;             ///< a position sensor feeds the estimate and it is enabled
+  AxisNm velocity_nm_s{};      ///< the sensor component's velocity (−drift velocity)
+  std::uint32_t frames = 0;    ///< frames accepted
+  std::uint32_t rejected = 0;  ///< frames rejected as outliers
 };
 
 /// Drift compensation as applied, for status.
 struct DriftStatus {
   DriftComponents components{};  ///< each source's offset
-  AxisNm requested{};            ///< their sum, user + thermal + image
+  AxisNm requested{};            ///< their sum, user + thermal + image + sensor
+  SensorDriftReport sensor{};    ///< the sensor estimate behind components.sensor
   AxisNm applied{};              ///< the sum after saturation: what the window is shifted by
   bool saturated_x = false;      ///< X stopped at its limit (applied.x ≠ requested.x)
   bool saturated_y = false;      ///< Y stopped at its limit

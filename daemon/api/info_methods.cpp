@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "api/handlers.hpp"
+#include "codec/settings_json.hpp"
 #include "rpc/dispatch.hpp"
 
 namespace spmscan::api {
@@ -180,7 +181,9 @@ json status_of(const Context& ctx, const engine::Status& s) {
        {{"components",
          {{"user", pair_json(d.components.user)},
           {"thermal", pair_json(d.components.thermal)},
-          {"image", pair_json(d.components.image)}}},
+          {"image", pair_json(d.components.image)},
+          {"sensor", pair_json(d.components.sensor)}}},
+        {"sensor_estimate", sensor_estimate_json(d.sensor)},
         {"requested", pair_json(d.requested)},
         {"applied", pair_json(d.applied)},
         {"saturated", {{"x", d.saturated_x}, {"y", d.saturated_y}}}}},

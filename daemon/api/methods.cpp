@@ -86,8 +86,9 @@ engine::Settings initial_settings(const config::DaemonConfig& config, Persistenc
   apply_section(t, "mode", s, warnings, [](const json& j, engine::Settings& out) {
     read_mode(j, "/mode", out.trajectory);
   });
-  apply_section(t, "drift", s, warnings,
-                [](const json& j, engine::Settings& out) { read_drift(j, "/drift", out.drift); });
+  apply_section(t, "drift", s, warnings, [](const json& j, engine::Settings& out) {
+    read_drift(j, "/drift", out.drift, &out.drift_sensor);
+  });
   apply_section(t, "limits", s, warnings, [&](const json& j, engine::Settings& out) {
     engine::Limits l = config.hard_limits;
     read_limits(j, "/limits", l);

@@ -16,10 +16,13 @@ json pair_json(const AxisNm& a) {
 
 json drift_reply(const Context& c) {
   json j = drift_json(c.engine.settings().drift);
+  j["sensor"] = sensor_drift_json(c.engine.settings().drift_sensor);
   const DriftStatus d = c.engine.status().drift;
   j["components"] = {{"user", pair_json(d.components.user)},
                      {"thermal", pair_json(d.components.thermal)},
-                     {"image", pair_json(d.components.image)}};
+                     {"image", pair_json(d.components.image)},
+                     {"sensor", pair_json(d.components.sensor)}};
+  j["sensor_estimate"] = sensor_estimate_json(d.sensor);
   j["requested"] = pair_json(d.requested);
   j["applied"] = pair_json(d.applied);
   j["saturated"] = {{"x", d.saturated_x}, {"y", d.saturated_y}};
@@ -29,9 +32,11 @@ json drift_reply(const Context& c) {
 json drift_set(const json& params, Context& c) {
   engine::Settings next = c.engine.settings();
   params_of(params);
-  read_drift(params.is_null() ? json::object() : params, "", next.drift);
-  json reply = commit(c, next, {{"drift", drift_json(next.drift)}});
-  reply["drift"] = drift_json(next.drift);
+  read_drift(params.is_null() ? json::object() : params, "", next.drift, &next.drift_sensor);
+  json drift = drift_json(next.drift);
+  drift["sensor"] = sensor_drift_json(next.drift_sensor);
+  json reply = commit(c, next, {{"drift", drift}});
+  reply["drift"] = drift;
   return reply;
 }
 

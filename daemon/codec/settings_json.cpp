@@ -197,8 +197,38 @@ json window_json(const engine::Settings& s) {
           {"z_volts_per_nm", s.z_volts_per_nm}};
 }
 
-void read_drift(const json& j, const std::string& path, UserDriftConfig& out) {
+namespace {
+
+void read_sensor_drift(const json& j, const std::string& path, SensorDriftConfig& out) {
   Fields f(j, path);
+  f.boolean("enabled", out.enabled);
+  f.number("max_step_nm", out.max_step_nm, 0.0, SensorDriftConfig::kMaxStepNm, "nm");
+  f.number("max_velocity_nm_s", out.max_velocity_nm_s, 0.0, SensorDriftConfig::kMaxVelocityNmS,
+           "nm/s");
+  f.finish();
+}
+
+}  // namespace
+
+json sensor_drift_json(const SensorDriftConfig& c) {
+  return {{"enabled", c.enabled},
+          {"max_step_nm", c.max_step_nm},
+          {"max_velocity_nm_s", c.max_velocity_nm_s}};
+}
+
+json sensor_estimate_json(const SensorDriftReport& r) {
+  return {{"on", r.on},
+          {"velocity_nm_s", {{"x", r.velocity_nm_s.x}, {"y", r.velocity_nm_s.y}}},
+          {"frames", r.frames},
+          {"rejected", r.rejected}};
+}
+
+void read_drift(const json& j, const std::string& path, UserDriftConfig& out,
+                SensorDriftConfig* sensor) {
+  Fields f(j, path);
+  if (sensor != nullptr) {
+    if (const json* v = f.object("sensor")) read_sensor_drift(*v, f.path("sensor"), *sensor);
+  }
   if (const json* v = f.object("velocity_nm_s")) {
     read_axis_pair(*v, f.path("velocity_nm_s"), out.velocity_nm_s, UserDriftConfig::kMaxVelocityNmS,
                    "nm/s");

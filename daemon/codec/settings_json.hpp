@@ -44,8 +44,14 @@ nlohmann::json window_json(const engine::Settings& s);  ///< the window object
 
 /// The user drift: velocity_nm_s {x, y}, and offset_nm {x, y} (a one-knot table at t = 0) or
 /// table [{t_s, x_nm, y_nm}, …].
-void read_drift(const nlohmann::json& j, const std::string& path, UserDriftConfig& out);
+/// With `sensor`, also "sensor": {enabled, max_step_nm, max_velocity_nm_s} (drift.sensor).
+void read_drift(const nlohmann::json& j, const std::string& path, UserDriftConfig& out,
+                SensorDriftConfig* sensor = nullptr);
 nlohmann::json drift_json(const UserDriftConfig& d);  ///< {velocity_nm_s, table}
+/// drift.sensor: {enabled, max_step_nm, max_velocity_nm_s}.
+nlohmann::json sensor_drift_json(const SensorDriftConfig& c);
+/// The sensor's estimate for status: {on, velocity_nm_s {x, y}, frames, rejected}.
+nlohmann::json sensor_estimate_json(const SensorDriftReport& r);
 
 /// Limits: x, y, z {min_V, max_V, slew_V_per_s, park_V}, centre_slew_nm_s, size_slew_nm_s,
 /// rotation_slew_deg_s.

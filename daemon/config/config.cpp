@@ -128,7 +128,8 @@ void read_defaults(const json& j, const engine::EngineSetup& setup, DaemonConfig
     api::read_frame(*v, "/defaults/frame", setup.sample_rate_hz, d);
   if (const json* v = f.object("mode")) api::read_mode(*v, "/defaults/mode", d.trajectory);
   if (const json* v = f.object("window")) api::read_window(*v, "/defaults/window", d);
-  if (const json* v = f.object("drift")) api::read_drift(*v, "/defaults/drift", d.drift);
+  if (const json* v = f.object("drift"))
+    api::read_drift(*v, "/defaults/drift", d.drift, &d.drift_sensor);
   if (const json* v = f.object("correction")) {
     api::read_correction(*v, "/defaults/correction", d);
   }

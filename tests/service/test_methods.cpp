@@ -83,6 +83,8 @@ TEST(Methods, InvalidParamsNameTheFieldAndChangeNothing) {
       {"drift.set", {{"velocity_nm_s", {{"x", 1e6}}}}, "/velocity_nm_s/x"},
       {"drift.set", {{"table", {{{"t_s", 1}}, {{"t_s", 0.5}}}}}, "/table/1/t_s"},
       {"drift.set", {{"offset_nm", {{"x", 1}}}, {"table", json::array()}}, "/offset_nm"},
+      {"drift.set", {{"sensor", {{"max_step_nm", -1}}}}, "/sensor/max_step_nm"},
+      {"drift.set", {{"sensor", {{"enabled", 1}}}}, "/sensor/enabled"},
       {"limits.set", {{"x", {{"max_V", 400}}}}, "/x/max_V"},
       {"limits.set", {{"rotation_slew_deg_s", 100}}, "/rotation_slew_deg_s"},
       {"limits.set", {{"y", {{"min_V", 100}, {"max_V", 50}}}}, "/y/max_V"},
@@ -211,6 +213,7 @@ TEST(Methods, TunablesSurviveARestart) {
     rig.call("scan.frame.set", {{"size_x_nm", 700}, {"lines", 64}});
     rig.call("scan.mode.set", {{"mode", "raster_idle"}});
     rig.call("drift.set", {{"velocity_nm_s", {{"x", 0.5}, {"y", -0.25}}}});
+    rig.call("drift.set", {{"sensor", {{"enabled", false}, {"max_step_nm", 2}}}});
     rig.call("limits.set", {{"z", {{"max_V", 5}}}});
     saved = file_text(rig.persistence.path());
   }
@@ -224,6 +227,8 @@ TEST(Methods, TunablesSurviveARestart) {
   EXPECT_EQ(s.trajectory.frame.lines, 64);
   EXPECT_EQ(s.trajectory.mode, ScanMode::kRasterIdle);
   EXPECT_DOUBLE_EQ(s.drift.velocity_nm_s.y, -0.25);
+  EXPECT_FALSE(s.drift_sensor.enabled);
+  EXPECT_DOUBLE_EQ(s.drift_sensor.max_step_nm, 2);
   EXPECT_DOUBLE_EQ(s.limits.channel[2].max_V, 5);
 }
 
@@ -237,6 +242,10 @@ TEST(Methods, DriftShowsSettingsAndComponents) {
     EXPECT_TRUE(d.contains(key)) << key;
   }
   EXPECT_TRUE(d["components"].contains("thermal"));
+  EXPECT_TRUE(d["components"].contains("sensor"));
+  EXPECT_EQ(d["sensor"],
+            json({{"enabled", true}, {"max_step_nm", 5.0}, {"max_velocity_nm_s", 1.0}}));
+  EXPECT_EQ(d["sensor_estimate"]["on"], false);  // the rig's driver has no sensor
 }
 
 TEST(Methods, ModelFitIdentifiesTheLoopAndApplies) {

@@ -47,7 +47,8 @@ target_link_libraries(spmscan_sim PUBLIC spmscan_model)
 # spmscan_fit: identification of loop parameters from measured points (Eigen least squares).
 file(GLOB SPMSCAN_FIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cpp)
 add_library(spmscan_fit STATIC ${SPMSCAN_FIT_SOURCES})
-target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_family spmscan_model Eigen3::Eigen)
+target_link_libraries(spmscan_fit PUBLIC spmscan_hce spmscan_family spmscan_model spmscan_scan
+                      Eigen3::Eigen)
 
 # spmscan_scan: scan trajectories, the window transform and drift (pure).
 file(GLOB SPMSCAN_SCAN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scan/*.cpp)

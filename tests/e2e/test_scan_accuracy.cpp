@@ -18,8 +18,9 @@ using ScanAccuracyTest = DaemonTest;
 // within the 70 nm overscan; what is left is the model's mismatch with the sim's Preisach
 // hysteresis and creep. Session 1's offline bench measured 0.2–0.4 % of the window on a
 // full-range raster with this loop; through the daemon this frame measures 1.45 % (the gap is
-// open: approach, the short 12-line frame and the 20 kHz rate differ from the bench). 2.5 %
-// fails a compensator that is off by a fraction of the loop's width. Driving the linear gain
+// open: approach, the short 12-line frame and the 20 kHz rate differ from the bench); issue 12
+// session 7 measured it again at 1.453 %: 1.8 % keeps a margin for noise and fails a compensator
+// that is off by a fraction of the loop's width. Driving the linear gain
 // instead leaves the hysteresis itself, a loop ≈ 11 % of the range wide, whose half-width is
 // several per cent of the window at mid-range: at least three times the compensated error.
 TEST_F(ScanAccuracyTest, CompensatedRasterFollowsTheIntendedLinesAndUncompensatedDoesNot) {
@@ -82,7 +83,7 @@ TEST_F(ScanAccuracyTest, CompensatedRasterFollowsTheIntendedLinesAndUncompensate
   std::cout << "compensated RMS " << rms[0] << " nm (" << 100 * rms[0] / size
             << " % of the window), uncompensated " << rms[1] << " nm (" << 100 * rms[1] / size
             << " %), ratio " << rms[1] / rms[0] << "\n";
-  EXPECT_LT(rms[0], 0.025 * size);
+  EXPECT_LT(rms[0], 0.018 * size);
   EXPECT_GT(rms[1], 3.0 * rms[0]);
 }
 

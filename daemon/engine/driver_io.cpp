@@ -41,8 +41,8 @@ void DriverIo::poll(Driver& d, Renderer& r, Status& st) noexcept {
       st.input_sample = sample_[n - 1];
       std::copy_n(values_.begin() + (n - 1) * inputs_, inputs_, st.inputs.begin());
       if (sensor_x_ >= 0)
-        r.capture({sample_.data(), n}, {values_.data(), n * inputs_}, inputs_, sensor_x_,
-                  sensor_y_);
+        r.sensor_rows({sample_.data(), n}, {values_.data(), n * inputs_}, inputs_, sensor_x_,
+                      sensor_y_);
     }
   }
   st.has_position_sensor = d.sensor_position(&st.sensor_x_nm, &st.sensor_y_nm);

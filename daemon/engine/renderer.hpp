@@ -11,6 +11,7 @@
 #include "drivers/driver.hpp"
 #include "engine/creep_stage.hpp"
 #include "engine/play_stage.hpp"
+#include "engine/sensor_drift.hpp"
 #include "engine/snapshot.hpp"
 #include "engine/status.hpp"
 #include "engine/thermal_stage.hpp"
@@ -58,11 +59,13 @@ class Renderer {
   /// The driver's input latency (DriverInfo::input_latency_samples): how long a play waits
   /// beyond the samples in flight for its last sensor rows. Before the first render().
   void set_input_latency(std::uint32_t samples) { input_latency_ = samples; }
-  /// The input rows the driver delivered this period (DriverIo::poll): a play stores the
-  /// sensor values of its samples (sensor_x/y: the sensor's input indices).
-  void capture(std::span<const std::uint64_t> tags, std::span<const double> values,
-               std::size_t inputs, int sensor_x, int sensor_y) noexcept {
+  /// The input rows the driver delivered this period (DriverIo::poll), with the position
+  /// sensor's input indices sensor_x/y: a play stores the sensor values of its samples, and the
+  /// drift estimate between frames sums those of each frame's first line.
+  void sensor_rows(std::span<const std::uint64_t> tags, std::span<const double> values,
+                   std::size_t inputs, int sensor_x, int sensor_y) noexcept {
     play_.capture(tags, values, inputs, sensor_x, sensor_y);
+    sensor_drift_.sensor_rows(tags, values, inputs, sensor_x, sensor_y);
   }
 
   /// Renders up to `n` samples (at most the capacity) and points `block` at them.
@@ -131,6 +134,8 @@ class Renderer {
   std::array<CompulsoryCorrection, 2> corr_;
   ThermalStage thermal_;                // self-heating from the drive → DriftComponents::thermal
   ThermalConfig thermal_cfg_{};         // the configuration thermal_ was taken with
+  SensorDriftStage sensor_drift_;       // drift seen by the sensor → DriftComponents::sensor
+  AxisNm drift_user_{};                 // the user component of the last update_window
   std::array<const double*, 2> hin_{};  // the HCE's input of the last drive block, per axis
   std::array<CreepStage, 2> creep_;     // X, Y creep feed-forward, stepped every sample
   std::array<double, 2> corr_x0_{}, corr_xsat_{}, corr_h0_{};  // correction: drive from, to; h from

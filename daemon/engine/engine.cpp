@@ -329,6 +329,11 @@ Result<std::unique_ptr<Engine>> Engine::make(const EngineSetup& setup, Driver& d
   if (m.fifo > 0) m.lead = std::min(m.lead, m.fifo);
   m.renderer = std::make_unique<Renderer>(setup, m.snaps.read(), m.lead);
   m.renderer->set_input_latency(info.input_latency_samples);
+  const auto input = [&](int k) {
+    return k >= 0 && static_cast<std::size_t>(k) < info.inputs.size();
+  };
+  if (info.has_position_sensor && input(info.sensor_input_x) && input(info.sensor_input_y))
+    m.renderer->attach_sensor();
   m.io.emplace(info, std::max(m.lead, m.fifo));
   m.status.store(m.renderer->status());
   if (!setup.output_page_path.empty()) m.page = OutputPage::open(setup.output_page_path);

@@ -59,6 +59,9 @@ class Renderer {
   /// The driver's input latency (DriverInfo::input_latency_samples): how long a play waits
   /// beyond the samples in flight for its last sensor rows. Before the first render().
   void set_input_latency(std::uint32_t samples) { input_latency_ = samples; }
+  /// The driver has a position sensor: the drift estimate between frames is on (when enabled)
+  /// from the start. Before the first render().
+  void attach_sensor() { sensor_drift_.attach_sensor(); }
   /// The input rows the driver delivered this period (DriverIo::poll), with the position
   /// sensor's input indices sensor_x/y: a play stores the sensor values of its samples, and the
   /// drift estimate between frames sums those of each frame's first line.

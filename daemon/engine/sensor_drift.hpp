@@ -29,6 +29,9 @@ class SensorDriftStage {
   void scan_start();
   /// The window or the frame changed: the frames measured next are a new geometry.
   void geometry_changed() { dirty_ = true; }
+  /// The driver has a position sensor (DriverInfo): the estimate is on from the start, so that
+  /// the status does not change when its first rows arrive.
+  void attach_sensor() { sensor_ = true; }
   /// The approach to the frame's start begins (after a compulsory correction).
   void approached() { approached_ = true; }
 

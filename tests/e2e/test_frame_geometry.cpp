@@ -67,7 +67,11 @@ TEST_F(FrameGeometryTest, DriftVelocityShiftsTheWindowAtTheSetRate) {
                                      {"line_rate_hz", 5},
                                      {"overscan", 0.05}})
                    .is_null());
-  ASSERT_FALSE(ok("drift.set", {{"velocity_nm_s", {{"x", vx}, {"y", vy}}}}).is_null());
+  // The user's velocity alone: the sensor's estimate (on by default with the sim's sensor)
+  // would add its own correction as the window moves over the loop (its HCE error changes).
+  ASSERT_FALSE(
+      ok("drift.set", {{"velocity_nm_s", {{"x", vx}, {"y", vy}}}, {"sensor", {{"enabled", false}}}})
+          .is_null());
   ASSERT_FALSE(scan_frames(5, 60s).is_null());
   ASSERT_EQ(stop(), 0);
 

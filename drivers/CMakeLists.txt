@@ -4,3 +4,6 @@ add_library(spmscan_drivers STATIC ${SPMSCAN_DRIVER_SOURCES})
 target_include_directories(spmscan_drivers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(spmscan_drivers PUBLIC spmscan_sim spmscan_scan spmscan_rt
                       nlohmann_json::nlohmann_json Threads::Threads)
+# gpio_dac: libgpiod v1 for the GPIO lines of bit-banged serial DACs.
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+target_link_libraries(spmscan_drivers PUBLIC PkgConfig::GPIOD)

@@ -4,17 +4,20 @@
 #include "drivers/null_driver.hpp"
 #include "drivers/sim_driver.hpp"
 
+#include "drivers/gpio_dac_driver.hpp"  // serial DACs (issue 13)
+
 namespace spmscan {
 
 std::unique_ptr<Driver> make_driver(const std::string& name) {
   if (name == "file") return std::make_unique<FileDriver>();
   if (name == "null") return std::make_unique<NullDriver>();
   if (name == "sim") return std::make_unique<SimDriver>();
+  if (name == "gpio_dac") return std::make_unique<GpioDacDriver>();
   return nullptr;
 }
 
 std::string driver_names() {
-  return "file, null, sim";
+  return "file, gpio_dac, null, sim";
 }
 
 }  // namespace spmscan

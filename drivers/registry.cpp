@@ -5,6 +5,7 @@
 #include "drivers/sim_driver.hpp"
 
 #include "drivers/gpio_dac_driver.hpp"  // serial DACs (issue 13)
+#include "drivers/spidev_driver.hpp"
 
 namespace spmscan {
 
@@ -13,11 +14,12 @@ std::unique_ptr<Driver> make_driver(const std::string& name) {
   if (name == "null") return std::make_unique<NullDriver>();
   if (name == "sim") return std::make_unique<SimDriver>();
   if (name == "gpio_dac") return std::make_unique<GpioDacDriver>();
+  if (name == "spidev") return std::make_unique<SpidevDriver>();
   return nullptr;
 }
 
 std::string driver_names() {
-  return "file, gpio_dac, null, sim";
+  return "file, gpio_dac, null, sim, spidev";
 }
 
 }  // namespace spmscan

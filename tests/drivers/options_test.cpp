@@ -19,7 +19,7 @@ ParamError configure_error(const std::string& driver, const json& options, doubl
 }
 
 TEST(DriverRegistry, MakesEachNamedDriverAndNothingElse) {
-  EXPECT_EQ(driver_names(), "file, gpio_dac, null, sim");
+  EXPECT_EQ(driver_names(), "file, gpio_dac, null, sim, spidev");
   for (const char* name : {"file", "null", "sim"}) {
     auto d = make_driver(name);
     ASSERT_NE(d, nullptr) << name;

@@ -30,3 +30,7 @@ target_link_libraries(bench_daemon PRIVATE spmscan_scan nlohmann_json::nlohmann_
 add_executable(load_client load_client.cpp)
 target_include_directories(load_client PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(load_client PRIVATE nlohmann_json::nlohmann_json)
+
+# The bit-banged serial-DAC frame rate on the recording GPIO back end (issue 13).
+add_executable(bench_gpio bench_gpio.cpp)
+target_link_libraries(bench_gpio PRIVATE spmscan_drivers nlohmann_json::nlohmann_json)

@@ -21,3 +21,6 @@ bash bench/underrun.sh build-bench
 # Load: 64 clients flooding status.get and a stalled subscriber at 100 kHz on the sim driver (≈ 1 min).
 cmake --build build-bench -j"$(nproc)" --target load_client >&2
 bash bench/load.sh build-bench
+# Serial DACs: the bit-banged frame rate on gpio_dac's recording back end beside the encoder alone.
+cmake --build build-bench -j"$(nproc)" --target bench_gpio >&2
+./build-bench/bench/bench_gpio

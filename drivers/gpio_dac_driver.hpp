@@ -17,11 +17,12 @@
 namespace spmscan {
 
 /// The default max_update_rate_hz: the sustained rate of the recording back end measured on
-/// this machine (bench/bench_gpio.cpp, `gpio_dac_frames_per_s`: ≈ 2.9e5 frames/s for three
-/// AD5686 words + LDAC, rounded down to leave the shared machine room). A real libgpiod line
-/// toggle is one ioctl (µs), so real lines are far slower; it could not be measured here (no
-/// GPIO chip): measure on the target and set max_update_rate_hz.
-inline constexpr double kGpioDacDefaultRateHz = 100e3;
+/// this machine (bench/bench_gpio.cpp, `gpio_dac_recording_frames_per_s`: 4.1e4 … 5.4e4
+/// frames/s, median of 7 runs of 20000 AD5686 samples — 3 words + LDAC + sync outputs, ≈ 188
+/// timed transitions each — over three invocations), rounded down. A real libgpiod line toggle
+/// is one ioctl each, far slower; it could not be measured here (no GPIO chip): measure on the
+/// target and set max_update_rate_hz.
+inline constexpr double kGpioDacDefaultRateHz = 40e3;
 
 /// Options besides the shared ones: read_gpio_options' (backend, chip, lines,
 /// interlock_active, recording), "dac" (read_dac_frame), "queue_samples" (the I/O queue, as

@@ -89,7 +89,7 @@ TEST(GpioDac, BadFrameAndRateAreNamed) {
   // Above the declared rate, with the numbers.
   const ParamError e = configure_error(test::gpio_ad5686_options(), 2 * kGpioDacDefaultRateHz);
   EXPECT_EQ(e.field, "driver.options.max_update_rate_hz");
-  EXPECT_NE(e.message().find("2e+05"), std::string::npos) << e.message();  // the sample rate
+  EXPECT_NE(e.message().find("80000"), std::string::npos) << e.message();  // the sample rate
   o = test::gpio_ad5686_options();
   o["backend"] = "libgpiod";
   o["recording"] = {{"interlock_at_sample", 5}};

@@ -10,11 +10,15 @@ namespace spmscan {
 
 /// Anchored at the first sample it sees; a sample that is due waits, one that is late goes
 /// out at once; after a gap longer than kRestart (an underrun) it re-anchors, as a DAC FIFO
-/// restarts from the block after an underrun, instead of bursting to catch up.
+/// restarts from the block after an underrun, instead of bursting to catch up; so does a
+/// sample due more than kMaxAhead ahead.
 class FramePacer {
  public:
   static constexpr std::chrono::microseconds kSlack{100};  ///< ahead by less: output now
   static constexpr std::chrono::milliseconds kRestart{5};  ///< behind by more: re-anchor
+  /// Ahead by more than any lead the engine keeps (an index that jumped): re-anchor, never
+  /// sleep that long (deactivate drains the queue through the pacer).
+  static constexpr std::chrono::milliseconds kMaxAhead{500};
 
   FramePacer(double rate_hz, bool enabled) : rate_hz_(rate_hz), enabled_(enabled) {}
 
@@ -26,7 +30,7 @@ class FramePacer {
     if (!anchored_) anchor(sample, now);
     auto due = t0_ + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(
                          static_cast<double>(sample - s0_) / rate_hz_));
-    if (now - due > kRestart) {
+    if (now - due > kRestart || due - now > kMaxAhead) {
       anchor(sample, now);
       due = now;
     }

@@ -61,9 +61,15 @@ TEST(GpioDacEngine, AScanRunsThroughTheRecordingBackEnd) {
   GpioRig rig(test::gpio_ad5686_options());
   ASSERT_TRUE(rig.engine->start().ok());
   ASSERT_TRUE(rig.engine->scan_start().ok());
-  ASSERT_TRUE(rig.wait([](const Status& s) { return s.frame >= 2; }));
+  ASSERT_TRUE(rig.wait([](const Status& s) { return s.frame >= 2; }))
+      << "state " << static_cast<int>(rig.engine->status().state) << " fault "
+      << static_cast<int>(rig.engine->status().fault) << " underrun samples "
+      << rig.engine->status().underrun_samples;
   ASSERT_TRUE(rig.engine->scan_stop().ok());
   ASSERT_TRUE(rig.wait([](const Status& s) { return s.parked && s.state == State::kIdle; }));
+  // Samples the emulated output lacked (a starved test thread): the engine runs the trajectory
+  // past them, so their strokes' line starts are never output.
+  const std::uint64_t lost = rig.engine->status().underrun_samples;
   rig.engine->shutdown();
   const auto codes = sample_codes(rig.dac);
   ASSERT_GT(codes.size(), 5000u);  // two frames at 20 kHz
@@ -90,9 +96,15 @@ TEST(GpioDacEngine, AScanRunsThroughTheRecordingBackEnd) {
   }
   ASSERT_GE(strokes_per_frame.size(), 1u);
   const auto& frame = engine_test::quick_settings().trajectory.frame;
-  for (int n : strokes_per_frame)
-    EXPECT_EQ(n, static_cast<int>(frame.lines + frame.return_lines))
-        << "one stroke per image line (forward and backward alternate), then the return";
+  for (int n : strokes_per_frame) {
+    // One stroke per image line (forward and backward alternate), then the return.
+    const int strokes_expected = static_cast<int>(frame.lines + frame.return_lines);
+    if (lost == 0) {
+      EXPECT_EQ(n, strokes_expected);
+    }
+    EXPECT_LE(n, strokes_expected);
+    EXPECT_GE(n, strokes_expected - 1 - static_cast<int>(lost / 200));
+  }
 }
 
 TEST(GpioDacEngine, TheInterlockLatchesAFaultAndTheEngineParks) {

@@ -27,13 +27,17 @@ bool RecordingLines::open(std::string*) {
   levels_.resize(config_.offsets.size(), false);
   transitions_.clear();
   polls_ = 0;
+  dropped_ = 0;
   return true;
 }
 
 void RecordingLines::set(int i, bool level) noexcept {
   if (levels_[i] == level) return;
   levels_[i] = level;
-  transitions_.push_back({now_ns(), i, level});
+  if (transitions_.size() < kMaxTransitions)
+    transitions_.push_back({now_ns(), i, level});
+  else
+    ++dropped_;
 }
 
 bool RecordingLines::interlock_tripped() noexcept {

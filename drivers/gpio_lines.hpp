@@ -59,12 +59,18 @@ class RecordingLines final : public GpioLines {
   bool level(int i) const { return levels_[i]; }
   bool initial(int i) const { return config_.initial[i]; }
   void clear() { transitions_.clear(); }  ///< forgets the transitions so far (benches)
+  /// Transitions not recorded because kMaxTransitions were (the levels still follow).
+  std::uint64_t dropped() const { return dropped_; }
+  /// The most transitions kept (64 MB, ≈ 22000 AD5686 samples): memory stays bounded in a
+  /// daemon run on the recording back end.
+  static constexpr std::size_t kMaxTransitions = std::size_t{1} << 22;
 
  private:
   GpioLineConfig config_;
   std::vector<bool> levels_;
   std::vector<LineTransition> transitions_;
   std::uint64_t polls_ = 0;
+  std::uint64_t dropped_ = 0;
 };
 
 /// The libgpiod v1 (Debian 12: 1.6.3) back end: the chip by gpiod_chip_open_lookup, the

@@ -53,7 +53,10 @@ TEST(GpioDacConfig, OnTheRecordingBackEndTheShippedConfigScans) {
   engine.shutdown();
   const auto ev = test::decode_recording(d);
   ASSERT_GT(ev.size(), 4000u);
-  EXPECT_EQ(ev.size() % 4, 0u);  // three words and an LDAC pulse per sample
+  // Three words and an LDAC pulse per sample (unless the recording reached its cap mid-sample).
+  if (d.recording()->dropped() == 0) {
+    EXPECT_EQ(ev.size() % 4, 0u);
+  }
 }
 
 TEST(SpidevConfig, TheShippedConfigNamesTheMissingDevice) {

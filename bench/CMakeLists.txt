@@ -34,3 +34,6 @@ target_link_libraries(load_client PRIVATE nlohmann_json::nlohmann_json)
 # The Modbus driver against pymodbus on loopback, beside a bare libmodbus loop (bench/run.sh).
 add_executable(bench_modbus bench_modbus.cpp)
 target_link_libraries(bench_modbus PRIVATE spmscan_drivers PkgConfig::MODBUS nlohmann_json::nlohmann_json)
+# The bit-banged serial-DAC frame rate on the recording GPIO back end (issue 13).
+add_executable(bench_gpio bench_gpio.cpp)
+target_link_libraries(bench_gpio PRIVATE spmscan_drivers nlohmann_json::nlohmann_json)

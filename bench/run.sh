@@ -24,3 +24,6 @@ bash bench/load.sh build-bench
 # Modbus: set-point rate and round trip against pymodbus on loopback, beside a bare libmodbus loop.
 cmake --build build-bench -j"$(nproc)" --target bench_modbus >&2
 ./build-bench/bench/bench_modbus tests/drivers/modbus_server.py
+# Serial DACs: the bit-banged frame rate on gpio_dac's recording back end beside the encoder alone.
+cmake --build build-bench -j"$(nproc)" --target bench_gpio >&2
+./build-bench/bench/bench_gpio

@@ -7,3 +7,6 @@ target_link_libraries(spmscan_drivers PUBLIC spmscan_sim spmscan_scan spmscan_rt
 # The Modbus driver (modbus_*.cpp): libmodbus, TCP and RTU.
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET GLOBAL libmodbus)
 target_link_libraries(spmscan_drivers PRIVATE PkgConfig::MODBUS)
+# gpio_dac: libgpiod v1 for the GPIO lines of bit-banged serial DACs.
+pkg_check_modules(GPIOD REQUIRED IMPORTED_TARGET libgpiod)
+target_link_libraries(spmscan_drivers PUBLIC PkgConfig::GPIOD)

@@ -19,8 +19,8 @@ ParamError configure_error(const std::string& driver, const json& options, doubl
 }
 
 TEST(DriverRegistry, MakesEachNamedDriverAndNothingElse) {
-  EXPECT_EQ(driver_names(), "file, modbus, null, sim");
-  for (const char* name : {"file", "modbus", "null", "sim"}) {
+  EXPECT_EQ(driver_names(), "file, gpio_dac, modbus, null, sim, spidev");
+  for (const char* name : {"file", "gpio_dac", "modbus", "null", "sim", "spidev"}) {
     auto d = make_driver(name);
     ASSERT_NE(d, nullptr) << name;
   }

@@ -123,6 +123,12 @@ Check read_string(const nlohmann::json& j, const char* key, const std::string& p
   return std::nullopt;
 }
 
+Check check_rate(const char* key, double rate_hz, double sample_rate_hz, const std::string& why) {
+  if (!(sample_rate_hz > rate_hz)) return std::nullopt;
+  return check::bad(join(kRoot, key), rate_hz,
+                    "≥ the sample rate " + check::num(sample_rate_hz) + " Hz", why);
+}
+
 Check read_output(const nlohmann::json& options, double sample_rate_hz, OutputOptions* out) {
   if (!(sample_rate_hz > 0.0 && sample_rate_hz <= kRateMax))
     return check::bad("sample_rate_hz", sample_rate_hz, range(0, kRateMax), "the engine's rate");
@@ -144,10 +150,9 @@ Check read_output(const nlohmann::json& options, double sample_rate_hz, OutputOp
   if (auto e =
           read_number(options, "max_update_rate_hz", kRoot, 1.0, kRateMax, &o.max_update_rate_hz))
     return e;
-  if (o.max_update_rate_hz < sample_rate_hz)
-    return check::bad(join(kRoot, "max_update_rate_hz"), o.max_update_rate_hz,
-                      "≥ the sample rate " + check::num(sample_rate_hz) + " Hz",
-                      "the driver cannot output the engine's rate");
+  if (auto e = check_rate("max_update_rate_hz", o.max_update_rate_hz, sample_rate_hz,
+                          "the driver cannot output the engine's rate"))
+    return e;
   std::uint64_t fifo = o.fifo_samples;
   if (auto e = read_uint(options, "fifo_samples", kRoot, kFifoMin, kFifoMax, &fifo)) return e;
   o.fifo_samples = static_cast<std::uint32_t>(fifo);

@@ -41,6 +41,10 @@ Check read_bool(const nlohmann::json& j, const char* key, const std::string& pat
 Check read_string(const nlohmann::json& j, const char* key, const std::string& path,
                   std::string* out);
 
+/// The one rule for a driver's declared rate: refused when the engine's sample_rate_hz exceeds
+/// rate_hz, naming driver.options.<key> with both numbers and `why`.
+Check check_rate(const char* key, double rate_hz, double sample_rate_hz, const std::string& why);
+
 /// The options the null, file and sim drivers share.
 struct OutputOptions {
   std::array<ChannelInfo, kChannels> channels{};  ///< limits, park and LSB per channel

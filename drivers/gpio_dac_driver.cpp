@@ -43,11 +43,10 @@ driver_options::Check GpioDacDriver::configure_device(const nlohmann::json& opti
   if (auto e = check_chips(frame, gpio)) return e;
   double rate = kGpioDacDefaultRateHz;
   if (options.contains("max_update_rate_hz")) rate = shared.max_update_rate_hz;
-  if (sample_rate_hz > rate)
-    return ParamError{std::string(kRoot) + ".max_update_rate_hz", check::num(rate),
-                      "≥ the sample rate " + check::num(sample_rate_hz) + " Hz",
-                      "gpio_dac sustains " + check::num(kGpioDacDefaultRateHz) +
-                          " samples/s on the recording back end"};
+  if (auto e = driver_options::check_rate("max_update_rate_hz", rate, sample_rate_hz,
+                                          "gpio_dac sustains " + check::num(kGpioDacDefaultRateHz) +
+                                              " samples/s on the recording back end"))
+    return e;
   bool pace = true;
   if (auto e = driver_options::read_bool(options, "pace", kRoot, &pace)) return e;
   std::size_t queue = 0;

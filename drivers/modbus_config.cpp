@@ -262,10 +262,10 @@ Result<Config> read_config(const nlohmann::json& options, double sample_rate_hz)
   if (auto e = read_channels(member(options, "channels"), &c)) return *e;
   if (auto e = read_status(member(options, "status"), &c)) return *e;
   if (auto e = read_timing(options, sample_rate_hz, &c)) return *e;
-  if (sample_rate_hz > c.update_rate_hz)
-    return check::bad(join(kRoot, "update_rate_hz"), c.update_rate_hz,
-                      "≥ the engine's sample rate " + check::num(sample_rate_hz) + " Hz",
-                      "the bus takes set-points at this rate at most; lower the sample rate");
+  if (auto e = driver_options::check_rate(
+          "update_rate_hz", c.update_rate_hz, sample_rate_hz,
+          "the bus takes set-points at this rate at most; lower the sample rate"))
+    return *e;
   return c;
 }
 

@@ -93,11 +93,10 @@ driver_options::Check SpidevDriver::configure_device(const nlohmann::json& optio
     return e;
   double rate = kSpidevDefaultRateHz;
   if (options.contains("max_update_rate_hz")) rate = shared.max_update_rate_hz;
-  if (sample_rate_hz > rate)
-    return ParamError{std::string(kRoot) + ".max_update_rate_hz", check::num(rate),
-                      "≥ the sample rate " + check::num(sample_rate_hz) + " Hz",
-                      "spidev declares " + check::num(kSpidevDefaultRateHz) +
-                          " samples/s unless measured and set"};
+  if (auto e = driver_options::check_rate("max_update_rate_hz", rate, sample_rate_hz,
+                                          "spidev declares " + check::num(kSpidevDefaultRateHz) +
+                                              " samples/s unless measured and set"))
+    return e;
   bool pace = true;
   if (auto e = driver_options::read_bool(options, "pace", kRoot, &pace)) return e;
   std::size_t queue = 0;
